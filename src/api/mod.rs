@@ -1,0 +1,1 @@
+//! HTTP API: one file per resource, merged once in `app`.

@@ -1,0 +1,43 @@
+//! The command-line verbs, one file each.
+
+pub mod bench;
+pub mod fk;
+pub mod healthcheck;
+pub mod ik;
+pub mod plan;
+pub mod serve;
+pub mod workspace;
+
+use std::process::ExitCode;
+
+use crate::config::{Cli, Command};
+
+/// Runs the verb and returns the process exit code.
+pub fn run(cli: Cli) -> ExitCode {
+    match cli.command {
+        Command::Serve(args) => serve::run(args),
+        Command::Healthcheck(args) => healthcheck::run(&args),
+        Command::Fk(args) => fk::run(&args),
+        Command::Ik(args) => ik::run(&args),
+        Command::Workspace(args) => workspace::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Bench(args) => bench::run(&args),
+    }
+}
+
+/// Prints `value` as pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> ExitCode {
+    match serde_json::to_string_pretty(value) {
+        Ok(s) => {
+            println!("{s}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(&format!("could not encode the result: {e}")),
+    }
+}
+
+/// Prints an error on stderr and returns exit code 2.
+pub fn fail(message: &str) -> ExitCode {
+    eprintln!("eyrie: {message}");
+    ExitCode::from(2)
+}

@@ -1,0 +1,33 @@
+//! Command-line interface: one verb per subcommand, flags with environment fallbacks.
+
+use clap::{Parser, Subcommand};
+
+use crate::cli;
+
+/// Eyrie: motion planning for 6-axis arms, as an HTTP service and on the command line.
+#[derive(Debug, Parser)]
+#[command(name = "eyrie", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The verbs.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the HTTP service.
+    Serve(cli::serve::ServeArgs),
+    /// Check that a running service answers `/healthz` (for container health checks).
+    Healthcheck(cli::healthcheck::HealthcheckArgs),
+    /// Forward kinematics: joint angles (rad) → flange/tool pose, printed as JSON.
+    Fk(cli::fk::FkArgs),
+    /// Inverse kinematics: a pose → every joint solution, printed as JSON.
+    Ik(cli::ik::IkArgs),
+    /// Monte Carlo workspace sweep, printed as JSON.
+    Workspace(cli::workspace::WorkspaceArgs),
+    /// Plan one request (a file or `-` for stdin) and print the plan result as JSON.
+    Plan(cli::plan::PlanArgs),
+    /// Reproduce Table 2: every scenario × algorithm × run.
+    Bench(cli::bench::BenchArgs),
+}

@@ -1,0 +1,5 @@
+//! Shapes and exact distance queries: segments against spheres, link capsules against spheres.
+
+pub mod sphere;
+
+pub use sphere::Sphere;

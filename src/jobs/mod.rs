@@ -1,0 +1,1 @@
+//! Jobs: job model, bounded store, bounded worker pool, cancellation.

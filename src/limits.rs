@@ -1,0 +1,27 @@
+//! Every limit on what a request can make big, in one place. The OpenAPI document and the
+//! README quote these.
+
+/// Most interpolation points (waypoints) in a path.
+pub const MAX_WAYPOINTS: usize = 64;
+/// Largest population.
+pub const MAX_POPULATION: usize = 10_000;
+/// Most iterations.
+pub const MAX_ITERATIONS: usize = 100_000;
+/// Largest population × iterations (objective evaluations) one plan may ask for.
+pub const MAX_EVALUATIONS: u64 = 5_000_000;
+/// Most spheres in one request.
+pub const MAX_OBSTACLES: usize = 1_000;
+/// Most samples in one workspace sweep.
+pub const MAX_WORKSPACE_SAMPLES: usize = 1_000_000;
+/// Most plan requests in one batch.
+pub const MAX_BATCH: usize = 32;
+/// Most benchmark runs per scenario × algorithm cell.
+pub const MAX_BENCH_RUNS: usize = 100;
+/// Smallest trajectory sample period (s).
+pub const MIN_DT: f64 = 0.001;
+/// Largest trajectory sample period (s).
+pub const MAX_DT: f64 = 1.0;
+/// Most trajectory samples returned.
+pub const MAX_TRAJECTORY_POINTS: usize = 100_000;
+/// Largest coordinate magnitude accepted in a point or sphere (mm): ±100 m.
+pub const MAX_COORDINATE_MM: f64 = 100_000.0;

@@ -1,0 +1,33 @@
+//! The trajectory a robot cell executes, in the ROS `trajectory_msgs/JointTrajectory` layout.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::math::Real;
+
+/// One sample of the trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct TrajectoryPoint {
+    /// Time since the start (s).
+    pub time_from_start: Real,
+    /// Joint angles (rad).
+    pub positions: Vec<Real>,
+    /// Joint velocities (rad/s).
+    pub velocities: Vec<Real>,
+    /// Joint accelerations (rad/s²).
+    pub accelerations: Vec<Real>,
+}
+
+/// A time-parameterised joint trajectory, starting and ending at rest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Trajectory {
+    /// Joint names, in the order of every vector below.
+    pub joint_names: Vec<String>,
+    /// Samples every `dt` seconds, plus the final one.
+    pub points: Vec<TrajectoryPoint>,
+    /// Total duration (s).
+    pub duration: Real,
+    /// Smallest distance from any link capsule to any sphere surface over the whole motion,
+    /// less the clearance (mm).
+    pub min_clearance: Real,
+}

@@ -1,0 +1,148 @@
+//! Why a plan was refused or failed: one variant per error code, each with its numbers.
+
+use serde_json::{Value, json};
+use thiserror::Error;
+
+use crate::error_code::ErrorCode;
+use crate::kinematics::KinematicsError;
+
+/// A planning error, carrying what the caller needs to fix the request.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PlanError {
+    /// A field is malformed or breaks a limit.
+    #[error("{field}: {message}")]
+    InvalidRequest {
+        /// JSON path of the field, e.g. `obstacles[3].radius`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The start is inside an obstacle.
+    #[error("the start is in collision with sphere {sphere}{}", link_text(*.link))]
+    StartInCollision {
+        /// Index of the sphere in `obstacles`.
+        sphere: usize,
+        /// In arm mode, the index of the link capsule that hits it.
+        link: Option<usize>,
+        /// Distance from the sphere's surface (mm, negative inside).
+        distance: f64,
+    },
+    /// The goal is inside an obstacle.
+    #[error("the goal is in collision with sphere {sphere}{}", link_text(*.link))]
+    GoalInCollision {
+        /// Index of the sphere in `obstacles`.
+        sphere: usize,
+        /// In arm mode, the index of the link capsule that hits it.
+        link: Option<usize>,
+        /// Distance from the sphere's surface (mm, negative inside).
+        distance: f64,
+    },
+    /// The start cannot be reached.
+    #[error("the start is out of reach: {message}")]
+    StartUnreachable {
+        /// The reason, with numbers.
+        message: String,
+        /// The numbers, machine-readable.
+        details: Value,
+    },
+    /// The goal cannot be reached.
+    #[error("the goal is out of reach: {message}")]
+    GoalUnreachable {
+        /// The reason, with numbers.
+        message: String,
+        /// The numbers, machine-readable.
+        details: Value,
+    },
+    /// IK found no configuration for a pose.
+    #[error("no inverse-kinematics solution for the {endpoint}: {message}")]
+    NoIkSolution {
+        /// `start` or `goal`.
+        endpoint: &'static str,
+        /// The reason, with numbers.
+        message: String,
+        /// The numbers, machine-readable.
+        details: Value,
+    },
+    /// No collision-free path within the budget.
+    #[error("no collision-free path found: {message}")]
+    PlanningFailed {
+        /// The reason, with numbers.
+        message: String,
+        /// The numbers, machine-readable.
+        details: Value,
+    },
+    /// The deadline passed.
+    #[error("the deadline of {deadline_ms} ms passed before the plan was ready")]
+    TimedOut {
+        /// The deadline (ms).
+        deadline_ms: u64,
+    },
+    /// Cancelled by the caller.
+    #[error("the plan was cancelled")]
+    Cancelled,
+    /// A bug; the message goes to the log only.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+fn link_text(link: Option<usize>) -> String {
+    link.map(|l| format!(" (link capsule {l})")).unwrap_or_default()
+}
+
+impl PlanError {
+    /// Shorthand for [`PlanError::InvalidRequest`].
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self::InvalidRequest { field: field.into(), message: message.into() }
+    }
+
+    /// The machine-readable code.
+    pub fn code(&self) -> ErrorCode {
+        match self {
+            PlanError::InvalidRequest { .. } => ErrorCode::InvalidRequest,
+            PlanError::StartInCollision { .. } => ErrorCode::StartInCollision,
+            PlanError::GoalInCollision { .. } => ErrorCode::GoalInCollision,
+            PlanError::StartUnreachable { .. } => ErrorCode::StartUnreachable,
+            PlanError::GoalUnreachable { .. } => ErrorCode::GoalUnreachable,
+            PlanError::NoIkSolution { .. } => ErrorCode::NoIkSolution,
+            PlanError::PlanningFailed { .. } => ErrorCode::PlanningFailed,
+            PlanError::TimedOut { .. } => ErrorCode::TimedOut,
+            PlanError::Cancelled => ErrorCode::Cancelled,
+            PlanError::Internal(_) => ErrorCode::Internal,
+        }
+    }
+
+    /// The request field at fault, when there is one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            PlanError::InvalidRequest { field, .. } => Some(field),
+            PlanError::StartInCollision { .. } | PlanError::StartUnreachable { .. } => Some("start"),
+            PlanError::GoalInCollision { .. } | PlanError::GoalUnreachable { .. } => Some("goal"),
+            PlanError::NoIkSolution { endpoint, .. } => Some(endpoint),
+            _ => None,
+        }
+    }
+
+    /// Machine-readable numbers for the caller.
+    pub fn details(&self) -> Option<Value> {
+        match self {
+            PlanError::StartInCollision { sphere, link, distance }
+            | PlanError::GoalInCollision { sphere, link, distance } => {
+                Some(json!({ "sphere": sphere, "link": link, "distance_mm": distance }))
+            }
+            PlanError::StartUnreachable { details, .. }
+            | PlanError::GoalUnreachable { details, .. }
+            | PlanError::NoIkSolution { details, .. }
+            | PlanError::PlanningFailed { details, .. } => Some(details.clone()),
+            PlanError::TimedOut { deadline_ms } => Some(json!({ "deadline_ms": deadline_ms })),
+            _ => None,
+        }
+    }
+}
+
+impl From<KinematicsError> for PlanError {
+    fn from(e: KinematicsError) -> Self {
+        match e {
+            KinematicsError::InvalidField { field, message } => PlanError::InvalidRequest { field, message },
+        }
+    }
+}

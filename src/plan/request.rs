@@ -1,0 +1,156 @@
+//! The plan request, as the API and `eyrie plan` take it. All lengths mm, angles rad, times s.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::geometry::Sphere;
+use crate::kinematics::ArmSpec;
+use crate::math::Real;
+use crate::planning::Algorithm;
+
+/// What is planned: the tool point's path (the paper's problem) or the whole arm's motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Plan the tool point's polyline among the spheres, then try to follow it with the arm.
+    #[default]
+    Point,
+    /// Plan joint-space waypoints so that every link capsule avoids the spheres.
+    Arm,
+}
+
+/// A start or goal: a tool position (optionally with orientation), or a joint vector.
+/// Give exactly one of `position` or `joints`; `quaternion` goes with `position`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Endpoint {
+    /// Tool position (mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[Real; 3]>,
+    /// Tool orientation as a unit quaternion `[x, y, z, w]`; with `position` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quaternion: Option<[Real; 4]>,
+    /// Joint angles (rad), one per joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joints: Option<Vec<Real>>,
+    /// Preferred closed-form IK branch index (0-7, `4*shoulder + 2*wrist + elbow`) for a pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branch: Option<u8>,
+}
+
+/// An axis-aligned search box for the waypoints (mm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    /// Lower corner (mm).
+    pub min: [Real; 3],
+    /// Upper corner (mm).
+    pub max: [Real; 3],
+}
+
+/// One planning request. Every field but the endpoints has a default; a `scenario` supplies the
+/// endpoints and obstacles, and explicit fields override it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"scenario": "paper/four", "algorithm": "igeo", "seed": 7}))]
+pub struct PlanRequest {
+    /// The arm; the paper's Table 1 arm when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<ArmSpec>,
+    /// A built-in preset, `paper/<name>` or `arm/<name>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenario: Option<String>,
+    /// Start (overrides the scenario's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<Endpoint>,
+    /// Goal (overrides the scenario's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<Endpoint>,
+    /// Sphere obstacles (override the scenario's); at most 1,000.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacles: Option<Vec<Sphere>>,
+    /// `point` (default) or `arm`; a scenario from `arm/` defaults to `arm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<Mode>,
+    /// The optimiser, `igeo` by default.
+    #[serde(default)]
+    pub algorithm: Algorithm,
+    /// Population size, default 50, at most 10,000.
+    #[serde(default = "default_population")]
+    pub population: usize,
+    /// Iterations, default 200, at most 100,000.
+    #[serde(default = "default_iterations")]
+    pub iterations: usize,
+    /// Interpolation points between start and goal, default 3, at most 64.
+    #[serde(default = "default_waypoints")]
+    pub waypoints: usize,
+    /// RNG seed; the same request and seed give the same result bit for bit.
+    #[serde(default)]
+    pub seed: u64,
+    /// Extra distance to keep from every sphere (mm), default 0.
+    #[serde(default)]
+    pub clearance: Real,
+    /// Search box for the waypoints (mm); by default the box around start, goal and spheres,
+    /// grown by the largest radius plus 100 mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<Bounds>,
+    /// Deadline for a synchronous plan (ms); the server's default and maximum apply.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline_ms: Option<u64>,
+    /// Fraction of each joint's `max_velocity` the trajectory may use, in (0, 1].
+    #[serde(default = "one")]
+    pub velocity_scaling: Real,
+    /// Fraction of each joint's `max_acceleration` the trajectory may use, in (0, 1].
+    #[serde(default = "one")]
+    pub acceleration_scaling: Real,
+    /// Trajectory sample period (s), default 0.01.
+    #[serde(default = "default_dt")]
+    pub dt: Real,
+    /// Refine the optimiser's path towards the shortest collision-free path (default true).
+    #[serde(default = "yes")]
+    pub refine: bool,
+}
+
+fn default_population() -> usize {
+    50
+}
+fn default_iterations() -> usize {
+    200
+}
+fn default_waypoints() -> usize {
+    3
+}
+fn one() -> Real {
+    1.0
+}
+fn default_dt() -> Real {
+    0.01
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for PlanRequest {
+    fn default() -> Self {
+        Self {
+            arm: None,
+            scenario: None,
+            start: None,
+            goal: None,
+            obstacles: None,
+            mode: None,
+            algorithm: Algorithm::default(),
+            population: default_population(),
+            iterations: default_iterations(),
+            waypoints: default_waypoints(),
+            seed: 0,
+            clearance: 0.0,
+            bounds: None,
+            deadline_ms: None,
+            velocity_scaling: 1.0,
+            acceleration_scaling: 1.0,
+            dt: default_dt(),
+            refine: true,
+        }
+    }
+}
