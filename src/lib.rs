@@ -18,3 +18,5 @@ pub mod plan;
 pub mod planning;
 pub mod plots;
 pub mod scenarios;
+
+pub use api::app;

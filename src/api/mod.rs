@@ -1,1 +1,127 @@
-//! HTTP API: one file per resource, merged once in `app`.
+//! HTTP API: one file per resource, each `router() -> Router<AppState>`, merged once in [`app`]
+//! under the tower-http layers (request id, tracing, metrics, error shape, CORS, compression,
+//! timeout, body limit, bearer token).
+
+pub mod arms;
+pub mod auth;
+pub mod error;
+pub mod health;
+pub mod jobs;
+pub mod json;
+pub mod kinematics;
+pub mod metrics;
+pub mod openapi;
+pub mod plan;
+pub mod plots;
+pub mod scenarios;
+pub mod state;
+
+use axum::Router;
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::http::{HeaderValue, Method, StatusCode, header};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use tower_http::compression::CompressionLayer;
+use tower_http::cors::{AllowOrigin, CorsLayer};
+use tower_http::limit::RequestBodyLimitLayer;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
+
+pub use error::{ApiError, ErrorBody};
+pub use state::{AppState, ServiceConfig};
+
+use crate::jobs::ErrorDetail;
+
+async fn no_route(request: Request) -> ApiError {
+    ApiError::not_found(format!("no route for {} {}", request.method(), request.uri().path()))
+}
+
+async fn wrong_method(request: Request) -> ApiError {
+    let message = format!("{} is not allowed on {}", request.method(), request.uri().path());
+    ApiError::with_status(StatusCode::METHOD_NOT_ALLOWED, ErrorDetail::new(crate::error_code::ErrorCode::InvalidRequest, message))
+}
+
+/// Gives the answers that layers produce on their own (body limit, timeout) the API's JSON
+/// error shape.
+async fn json_errors(request: Request, next: Next) -> Response {
+    let response = next.run(request).await;
+    let status = response.status();
+    let is_json = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.starts_with("application/json"));
+    if !(status.is_client_error() || status.is_server_error()) || is_json {
+        return response;
+    }
+    let code = error::code_for_status(status);
+    let message = match status {
+        StatusCode::PAYLOAD_TOO_LARGE => "the body is larger than the limit".to_owned(),
+        StatusCode::GATEWAY_TIMEOUT | StatusCode::REQUEST_TIMEOUT => "the request took longer than the server allows".to_owned(),
+        s => s.canonical_reason().unwrap_or("error").to_owned(),
+    };
+    let mut fresh = ApiError::with_status(status, ErrorDetail::new(code, message)).into_response();
+    if let Some(allow) = response.headers().get(header::ALLOW) {
+        fresh.headers_mut().insert(header::ALLOW, allow.clone());
+    }
+    fresh
+}
+
+fn cors(origins: &[String]) -> Option<CorsLayer> {
+    if origins.is_empty() {
+        return None;
+    }
+    let allow = if origins.iter().any(|o| o == "*") {
+        AllowOrigin::any()
+    } else {
+        AllowOrigin::list(origins.iter().filter_map(|o| HeaderValue::from_str(o).ok()))
+    };
+    Some(
+        CorsLayer::new()
+            .allow_origin(allow)
+            .allow_methods([Method::GET, Method::POST, Method::DELETE])
+            .allow_headers([header::CONTENT_TYPE, header::AUTHORIZATION]),
+    )
+}
+
+/// The resource routers, merged.
+pub fn routes() -> Router<AppState> {
+    Router::new()
+        .merge(plan::router())
+        .merge(jobs::router())
+        .merge(plots::router())
+        .merge(kinematics::router())
+        .merge(arms::router())
+        .merge(scenarios::router())
+        .merge(health::router())
+        .merge(metrics::router())
+        .merge(openapi::router())
+}
+
+/// The whole service: every route under every layer, with `state`.
+pub fn app(state: AppState) -> Router {
+    let config = state.config.clone();
+    let mut router = routes()
+        .route_layer(middleware::from_fn(metrics::label_route))
+        .fallback(no_route)
+        .method_not_allowed_fallback(wrong_method)
+        .layer(middleware::from_fn_with_state(state.clone(), auth::require_token))
+        .layer(DefaultBodyLimit::disable())
+        .layer(RequestBodyLimitLayer::new(config.max_body_bytes))
+        .layer(TimeoutLayer::with_status_code(StatusCode::GATEWAY_TIMEOUT, config.request_timeout()))
+        .layer(CompressionLayer::new());
+    if let Some(cors) = cors(&config.cors_origins) {
+        router = router.layer(cors);
+    }
+    router
+        .layer(middleware::from_fn(json_errors))
+        .layer(middleware::from_fn_with_state(state.clone(), metrics::count_requests))
+        .layer(PropagateRequestIdLayer::x_request_id())
+        .layer(TraceLayer::new_for_http().make_span_with(|request: &Request| {
+            let id = request.headers().get("x-request-id").and_then(|v| v.to_str().ok()).unwrap_or("-");
+            tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %id)
+        }))
+        .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
+        .with_state(state)
+}

@@ -1,13 +1,194 @@
-//! `eyrie serve` (being built).
+//! `eyrie serve`: the HTTP service. Flags with environment fallbacks, tracing, graceful shutdown
+//! on SIGTERM/SIGINT (stop accepting, let running work finish within the grace period, then
+//! cancel what is left).
 
+use std::net::SocketAddr;
 use std::process::ExitCode;
+use std::time::Duration;
 
-/// Arguments of `eyrie serve`.
-#[derive(Debug, clap::Args)]
-pub struct ServeArgs {}
+use clap::ValueEnum;
+use tracing_subscriber::EnvFilter;
+
+use crate::api::state::{
+    DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
+    DEFAULT_QUEUE,
+};
+use crate::api::{AppState, ServiceConfig, app, openapi};
+
+/// Log line format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    Text,
+    /// One JSON object per line.
+    Json,
+}
+
+/// Arguments of `eyrie serve`. Every flag has an environment fallback; log levels come from
+/// `RUST_LOG` (default `info`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ServeArgs {
+    /// Address to listen on.
+    #[arg(long, env = "EYRIE_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: SocketAddr,
+    /// Worker threads for planning (default: the available cores).
+    #[arg(long, env = "EYRIE_WORKERS", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub workers: Option<u16>,
+    /// Tasks that may wait for a worker; beyond that requests get 429.
+    #[arg(long, env = "EYRIE_QUEUE", default_value_t = DEFAULT_QUEUE)]
+    pub queue: usize,
+    /// How long finished jobs are kept (s).
+    #[arg(long, env = "EYRIE_JOB_TTL_SECS", default_value_t = DEFAULT_JOB_TTL_SECS)]
+    pub job_ttl_secs: u64,
+    /// Most jobs kept in the store.
+    #[arg(long, env = "EYRIE_MAX_JOBS", default_value_t = DEFAULT_MAX_JOBS)]
+    pub max_jobs: usize,
+    /// Largest request body (bytes).
+    #[arg(long, env = "EYRIE_MAX_BODY_BYTES", default_value_t = DEFAULT_MAX_BODY_BYTES)]
+    pub max_body_bytes: usize,
+    /// Deadline of `POST /v1/plan` without `deadline_ms` (ms).
+    #[arg(long, env = "EYRIE_DEFAULT_DEADLINE_MS", default_value_t = DEFAULT_DEADLINE_MS)]
+    pub default_deadline_ms: u64,
+    /// Largest `deadline_ms` a request may ask for (ms).
+    #[arg(long, env = "EYRIE_MAX_DEADLINE_MS", default_value_t = DEFAULT_MAX_DEADLINE_MS)]
+    pub max_deadline_ms: u64,
+    /// Log format.
+    #[arg(long, env = "EYRIE_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    pub log_format: LogFormat,
+    /// Bearer token required on every `/v1` route (none: open).
+    #[arg(long, env = "EYRIE_API_TOKEN", hide_env_values = true)]
+    pub api_token: Option<String>,
+    /// Comma-separated origins allowed by CORS (`*` for any); CORS is off when empty.
+    #[arg(long, env = "EYRIE_CORS_ORIGINS", value_delimiter = ',')]
+    pub cors_origins: Vec<String>,
+    /// Time running work gets to finish after SIGTERM/SIGINT before it is cancelled (s).
+    #[arg(long, env = "EYRIE_SHUTDOWN_GRACE_SECS", default_value_t = 30)]
+    pub shutdown_grace_secs: u64,
+    /// Print the OpenAPI document and exit.
+    #[arg(long, hide = true)]
+    pub print_openapi: bool,
+}
+
+impl ServeArgs {
+    /// The service configuration these flags describe.
+    pub fn config(&self) -> ServiceConfig {
+        let defaults = ServiceConfig::default();
+        ServiceConfig {
+            workers: self.workers.map_or(defaults.workers, usize::from),
+            queue: self.queue,
+            job_ttl: Duration::from_secs(self.job_ttl_secs),
+            max_jobs: self.max_jobs,
+            max_body_bytes: self.max_body_bytes,
+            default_deadline_ms: self.default_deadline_ms,
+            max_deadline_ms: self.max_deadline_ms,
+            api_token: self.api_token.clone().filter(|t| !t.is_empty()),
+            cors_origins: self.cors_origins.iter().map(|o| o.trim().to_owned()).filter(|o| !o.is_empty()).collect(),
+        }
+    }
+}
+
+fn init_tracing(format: LogFormat) {
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr);
+    // A second initialisation (tests) is harmless; ignore it.
+    let _ = match format {
+        LogFormat::Text => builder.try_init(),
+        LogFormat::Json => builder.json().try_init(),
+    };
+}
+
+async fn stop_signal() {
+    let interrupt = async {
+        if tokio::signal::ctrl_c().await.is_err() {
+            std::future::pending::<()>().await;
+        }
+    };
+    #[cfg(unix)]
+    let terminate = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => drop(s.recv().await),
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let terminate = std::future::pending::<()>();
+    tokio::select! {
+        () = interrupt => tracing::info!("SIGINT received"),
+        () = terminate => tracing::info!("SIGTERM received"),
+    }
+}
+
+/// Lets the pool finish within `grace`, then cancels what is left; true when nothing was cut.
+async fn drain(state: &AppState, grace: Duration) -> bool {
+    let pool = state.jobs.pool().clone();
+    let drained = tokio::task::spawn_blocking(move || {
+        if pool.wait_idle(grace) {
+            return true;
+        }
+        let cancelled = pool.cancel_all();
+        tracing::warn!(cancelled, "grace period over; cancelling the remaining work");
+        pool.wait_idle(Duration::from_secs(5));
+        false
+    });
+    drained.await.unwrap_or(false)
+}
+
+async fn serve(args: ServeArgs) -> Result<(), String> {
+    let config = args.config();
+    let listener = tokio::net::TcpListener::bind(args.bind).await.map_err(|e| format!("cannot bind {}: {e}", args.bind))?;
+    let local = listener.local_addr().map_err(|e| e.to_string())?;
+    tracing::info!(addr = %local, workers = config.workers, queue = config.queue, auth = config.api_token.is_some(), "listening");
+    let state = AppState::new(config);
+    let evict_every = (state.config.job_ttl / 10).clamp(Duration::from_secs(1), Duration::from_secs(60));
+    let store = state.store().clone();
+    tokio::spawn(async move {
+        let mut tick = tokio::time::interval(evict_every);
+        loop {
+            tick.tick().await;
+            store.evict_expired();
+        }
+    });
+    let on_signal = state.clone();
+    let server = axum::serve(listener, app(state.clone())).with_graceful_shutdown(async move {
+        stop_signal().await;
+        tracing::info!("shutting down: no new connections or work");
+        on_signal.begin_shutdown();
+    });
+    let mut server = tokio::spawn(server.into_future());
+    let finished = tokio::select! {
+        done = &mut server => Some(done),
+        () = state.shutdown_signal() => None,
+    };
+    if !state.shutting_down() {
+        // The server stopped on its own (an accept error): report it.
+        return match finished {
+            Some(Ok(Ok(()))) | None => Ok(()),
+            Some(Ok(Err(e))) => Err(e.to_string()),
+            Some(Err(e)) => Err(e.to_string()),
+        };
+    }
+    let clean = drain(&state, Duration::from_secs(args.shutdown_grace_secs)).await;
+    if finished.is_none() && tokio::time::timeout(Duration::from_secs(5), server).await.is_err() {
+        tracing::warn!("connections still open after the drain; closing them");
+    }
+    tracing::info!(clean, "stopped");
+    Ok(())
+}
 
 /// Runs `eyrie serve`.
 #[allow(clippy::needless_pass_by_value)]
-pub fn run(_args: ServeArgs) -> ExitCode {
-    super::fail("this verb is being built")
+pub fn run(args: ServeArgs) -> ExitCode {
+    if args.print_openapi {
+        print!("{}", openapi::document_text());
+        return ExitCode::SUCCESS;
+    }
+    init_tracing(args.log_format);
+    let runtime = match tokio::runtime::Builder::new_multi_thread().enable_all().thread_name("eyrie-http").build() {
+        Ok(rt) => rt,
+        Err(e) => return super::fail(&format!("cannot start the async runtime: {e}")),
+    };
+    match runtime.block_on(serve(args)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => super::fail(&e),
+    }
 }

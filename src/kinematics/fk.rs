@@ -25,10 +25,17 @@ impl Frame {
         Frame { rotation: self.rotation * other.rotation, origin: self.origin + self.rotation * other.origin }
     }
 
-    /// As an isometry.
+    /// As an isometry (direct matrix-to-quaternion conversion; the rotation must be orthonormal).
     pub fn isometry(&self) -> Iso3 {
-        let q = UnitQuat::from_matrix(&self.rotation);
+        let q = UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(self.rotation));
         Iso3::from_parts(self.origin.into(), q)
+    }
+
+    /// The inverse transform.
+    #[inline]
+    pub fn inverse(&self) -> Frame {
+        let rt = self.rotation.transpose();
+        Frame { rotation: rt, origin: -(rt * self.origin) }
     }
 
     /// From an isometry.
@@ -51,6 +58,98 @@ pub fn dh_transform(row: &DhJoint, convention: DhConvention, q: Real) -> Frame {
             rotation: Mat3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
             origin: Vec3::new(row.a, -sa * row.d, ca * row.d),
         },
+    }
+}
+
+/// An arm's D-H table with the twist sines and cosines computed once, for fast repeated FK
+/// (IK iterations, workspace sweeps). Same product of eq. (1) as [`flange_frame`].
+#[derive(Debug, Clone)]
+pub struct DhChain {
+    rows: Vec<PreparedRow>,
+    convention: DhConvention,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PreparedRow {
+    a: Real,
+    d: Real,
+    sin_alpha: Real,
+    cos_alpha: Real,
+    theta_offset: Real,
+}
+
+impl DhChain {
+    /// Prepares `arm`'s D-H table.
+    pub fn new(arm: &ArmSpec) -> Self {
+        let rows = arm
+            .dh
+            .iter()
+            .map(|r| {
+                let (sin_alpha, cos_alpha) = r.alpha.sin_cos();
+                PreparedRow { a: r.a, d: r.d, sin_alpha, cos_alpha, theta_offset: r.theta_offset }
+            })
+            .collect();
+        Self { rows, convention: arm.convention }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// The D-H convention of the table.
+    pub fn convention(&self) -> DhConvention {
+        self.convention
+    }
+
+    /// `f` times joint `i`'s D-H transform at angle `q` (rad); eq. (1), with the product
+    /// written out for the standard convention's sparse matrix.
+    #[inline]
+    pub fn step(&self, f: &Frame, i: usize, q: Real) -> Frame {
+        let r = &self.rows[i];
+        let (st, ct) = (q + r.theta_offset).sin_cos();
+        match self.convention {
+            DhConvention::Standard => {
+                let (r0, r1, r2) = (f.rotation.column(0), f.rotation.column(1), f.rotation.column(2));
+                let x = r0 * ct + r1 * st;
+                let perp = r1 * ct - r0 * st;
+                let y = perp * r.cos_alpha + r2 * r.sin_alpha;
+                let z = r2 * r.cos_alpha - perp * r.sin_alpha;
+                let origin = f.origin + x * r.a + r2 * r.d;
+                Frame { rotation: Mat3::from_columns(&[x, y, z]), origin }
+            }
+            DhConvention::Modified => {
+                let (sa, ca) = (r.sin_alpha, r.cos_alpha);
+                let local = Frame {
+                    rotation: Mat3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
+                    origin: Vec3::new(r.a, -sa * r.d, ca * r.d),
+                };
+                f.then(&local)
+            }
+        }
+    }
+
+    /// The flange frame for joint angles `q` (rad), in mm.
+    #[inline]
+    pub fn flange(&self, q: &[Real]) -> Frame {
+        let mut f = Frame::identity();
+        for (i, &qi) in q.iter().enumerate().take(self.rows.len()) {
+            f = self.step(&f, i, qi);
+        }
+        f
+    }
+
+    /// Writes the `n + 1` joint frames (base first) into `out`, which must hold at least
+    /// `n + 1` frames; returns the flange frame.
+    #[inline]
+    pub fn frames_into(&self, q: &[Real], out: &mut [Frame]) -> Frame {
+        let mut f = Frame::identity();
+        out[0] = f;
+        for (i, &qi) in q.iter().enumerate().take(self.rows.len()) {
+            f = self.step(&f, i, qi);
+            out[i + 1] = f;
+        }
+        f
     }
 }
 
@@ -126,6 +225,17 @@ mod tests {
         let arm = ArmSpec::paper();
         let f = flange_frame(&arm, &[0.1, -0.5, 1.0, 0.3, 1.2, -0.4]);
         assert!((f.origin - Vec3::new(63.833, -124.892, 457.902)).norm() < 2e-3, "{:?}", f.origin);
+    }
+
+    #[test]
+    fn chain_matches_flange_frame_in_both_conventions() {
+        let mut arm = ArmSpec::paper();
+        let q = [0.3, -0.2, 0.5, 0.1, -0.7, 0.9];
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            arm.convention = convention;
+            let (a, b) = (DhChain::new(&arm).flange(&q), flange_frame(&arm, &q));
+            assert!((a.origin - b.origin).norm() < 1e-9 && (a.rotation - b.rotation).norm() < 1e-12);
+        }
     }
 
     #[test]

@@ -1,10 +1,28 @@
 //! Arm model (D-H), forward kinematics, closed-form and numerical inverse kinematics, workspace.
 //! Section II of the paper.
+//!
+//! Entry points: [`fk::tool_pose`] (FK), [`ik::solve`] (IK, closed form or numerical),
+//! [`workspace::sweep`] (Monte Carlo workspace) and [`reach::reach_check`] (cheap "out of reach"
+//! verdict with distance and reach).
 
 pub mod arm;
 pub mod error;
 pub mod fk;
+pub mod ik;
+pub mod ik_analytic;
+pub mod ik_numeric;
+pub mod ik_types;
+pub mod jacobian;
+pub mod joint_wrap;
+pub mod pose_error;
+pub mod reach;
+pub mod ur_geometry;
+pub mod workspace;
 
 pub use arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use error::KinematicsError;
 pub use fk::{flange_pose, joint_frames, link_polyline, tool_pose};
+pub use ik::{IkMethod, IkResult, solve};
+pub use ik_types::{Branch, IkSolution, Unreachable, UnreachableCode};
+pub use reach::{ReachKind, ReachModel, ReachVerdict, reach_check};
+pub use workspace::{WorkspaceReport, sweep};

@@ -1,6 +1,11 @@
 //! Whole-arm motion: tool path → joint path → time-parameterised trajectory, with collision
 //! certificates and verified limits.
 
+pub mod arm_objective;
+pub mod arm_plan;
+pub mod certificate;
+pub mod collision;
+pub mod timing;
 pub mod trajectory;
 
 pub use trajectory::{Trajectory, TrajectoryPoint};

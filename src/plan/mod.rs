@@ -2,9 +2,12 @@
 //! plan result. The only module that knows every stage.
 
 pub mod error;
+pub mod execute;
 pub mod request;
 pub mod result;
+pub mod validate;
 
 pub use error::PlanError;
+pub use execute::execute;
 pub use request::{Bounds, Endpoint, Mode, PlanRequest};
 pub use result::{PathReport, PlanResult, Warning};

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::Mode;
+use crate::geometry::Sphere;
 use crate::math::Real;
 use crate::motion::Trajectory;
 use crate::planning::Algorithm;
@@ -66,4 +67,8 @@ pub struct PlanResult {
     pub tool_path: Option<Vec<[Real; 3]>>,
     /// Non-fatal findings.
     pub warnings: Vec<Warning>,
+    /// The spheres the plan avoided (mm), as resolved from the scenario and the request, so
+    /// that the result alone can be drawn (`/v1/jobs/{id}/plots/path.svg`).
+    #[serde(default)]
+    pub obstacles: Vec<Sphere>,
 }

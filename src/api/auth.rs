@@ -1,0 +1,55 @@
+//! The optional bearer token on every `/v1` route, compared in constant time.
+
+use axum::extract::{Request, State};
+use axum::http::header;
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use subtle::ConstantTimeEq;
+
+use super::AppState;
+use super::error::ApiError;
+use crate::error_code::ErrorCode;
+use crate::jobs::ErrorDetail;
+
+/// True when `path` is under `/v1`.
+fn protected(path: &str) -> bool {
+    path == "/v1" || path.starts_with("/v1/")
+}
+
+/// True when the `Authorization` header carries exactly `Bearer <expected>`.
+pub fn token_matches(header_value: Option<&[u8]>, expected: &str) -> bool {
+    let Some(given) = header_value.and_then(|v| v.strip_prefix(b"Bearer ")) else {
+        return false;
+    };
+    bool::from(given.ct_eq(expected.as_bytes()))
+}
+
+/// Middleware: with a configured token, `/v1` requests without the right one get
+/// `401 UNAUTHORIZED`. Health, readiness, metrics and the document stay open.
+pub async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    if let Some(expected) = state.config.api_token.as_deref()
+        && protected(request.uri().path())
+    {
+        let given = request.headers().get(header::AUTHORIZATION).map(|v| v.as_bytes());
+        if !token_matches(given, expected) {
+            let detail = ErrorDetail::new(ErrorCode::Unauthorized, "a valid `Authorization: Bearer <token>` is required");
+            return ApiError::new(detail).into_response();
+        }
+    }
+    next.run(request).await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_exact_bearer_token_passes() {
+        assert!(token_matches(Some(b"Bearer s3cret"), "s3cret"));
+        assert!(!token_matches(Some(b"Bearer s3cre"), "s3cret"));
+        assert!(!token_matches(Some(b"bearer s3cret"), "s3cret"));
+        assert!(!token_matches(Some(b"s3cret"), "s3cret"));
+        assert!(!token_matches(None, "s3cret"));
+        assert!(protected("/v1/plan") && !protected("/healthz") && !protected("/v10"));
+    }
+}

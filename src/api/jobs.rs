@@ -1,0 +1,187 @@
+//! `/v1/jobs`: submit a plan as a job, read it, follow it (Server-Sent Events), cancel it, list.
+
+use std::convert::Infallible;
+use std::sync::Arc;
+
+use axum::Json;
+use axum::Router;
+use axum::extract::rejection::QueryRejection;
+use axum::extract::{Path, Query, State};
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use futures_util::{Stream, StreamExt};
+use serde::Deserialize;
+use utoipa::IntoParams;
+use uuid::Uuid;
+
+use super::AppState;
+use super::error::{ApiError, ErrorBody};
+use super::json::ApiJson;
+use super::plan::timed_execute;
+use crate::jobs::{ErrorDetail, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobStatus, JobView, JobWork, ListQuery};
+use crate::plan::PlanRequest;
+use crate::plan::validate::validate;
+use crate::planning::{Progress, RunControl};
+
+/// Default page size of `GET /v1/jobs`.
+pub const DEFAULT_PAGE: usize = 20;
+/// Largest page size of `GET /v1/jobs`.
+pub const MAX_PAGE: usize = 100;
+
+/// The `202 Accepted` answer with a `Location` header, for a job `view` just queued.
+pub fn accepted(view: &JobView) -> Response {
+    let body = JobAccepted { id: view.id, status: view.status, links: view.links.clone() };
+    let mut response = (StatusCode::ACCEPTED, Json(body)).into_response();
+    if let Ok(location) = HeaderValue::from_str(&view.links.self_) {
+        response.headers_mut().insert(header::LOCATION, location);
+    }
+    response
+}
+
+/// Parses a job id from the path; anything but a UUID is an unknown job.
+pub fn job_id(raw: &str) -> Result<JobId, ApiError> {
+    Uuid::parse_str(raw).map_err(|_| ApiError::not_found(format!("no job with id `{raw}`")))
+}
+
+fn unknown(id: JobId) -> ApiError {
+    ApiError::not_found(format!("no job with id `{id}` (unknown, or evicted after its TTL)"))
+}
+
+/// Enqueues a plan request as a job.
+#[utoipa::path(post, path = "/v1/jobs", tag = "jobs", security(("bearer" = [])),
+    request_body = PlanRequest,
+    responses(
+        (status = 202, description = "Queued; follow `links`", body = JobAccepted,
+            headers(("Location" = String, description = "The job's URL"))),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST` or an endpoint error found before queueing \
+            (`START_IN_COLLISION`, `GOAL_IN_COLLISION`, `START_UNREACHABLE`, `GOAL_UNREACHABLE`, `NO_IK_SOLUTION`)", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED`; see `Retry-After`", body = ErrorBody,
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
+pub async fn submit(State(state): State<AppState>, ApiJson(request): ApiJson<PlanRequest>) -> Result<Response, ApiError> {
+    if let Some(ms) = request.deadline_ms {
+        state.config.deadline_ms(Some(ms))?;
+    }
+    validate(&request)?;
+    let metrics = state.metrics.clone();
+    let work: JobWork = Box::new(move |ctx| {
+        let mut observer = |p: &Progress| ctx.report(p);
+        let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));
+        timed_execute(&metrics, &request, &mut control)
+            .map(|r| JobOutput::Plan(Box::new(r)))
+            .map_err(|e| ErrorDetail::from(&e))
+    });
+    let view = state.jobs.submit(JobKind::Plan, work)?;
+    Ok(accepted(&view))
+}
+
+/// Paging and filter of `GET /v1/jobs`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct ListParams {
+    /// Jobs to skip (default 0).
+    #[serde(default)]
+    pub offset: usize,
+    /// Page size, 1 to 100 (default 20).
+    #[param(minimum = 1, maximum = 100)]
+    pub limit: Option<usize>,
+    /// Only jobs in this status.
+    pub status: Option<JobStatus>,
+}
+
+/// Lists jobs, newest first, without their results.
+#[utoipa::path(get, path = "/v1/jobs", tag = "jobs", security(("bearer" = [])), params(ListParams),
+    responses(
+        (status = 200, description = "One page", body = JobPage),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST`: a query parameter is wrong", body = ErrorBody)))]
+pub async fn list(
+    State(state): State<AppState>,
+    params: Result<Query<ListParams>, QueryRejection>,
+) -> Result<Json<JobPage>, ApiError> {
+    let Query(params) = params.map_err(|e| ApiError::invalid("query", e.body_text()))?;
+    let limit = params.limit.unwrap_or(DEFAULT_PAGE);
+    if !(1..=MAX_PAGE).contains(&limit) {
+        return Err(ApiError::invalid("limit", format!("must be between 1 and {MAX_PAGE}, got {limit}")));
+    }
+    Ok(Json(state.store().list(&ListQuery { offset: params.offset, limit, status: params.status })))
+}
+
+/// One job: status, progress, then result or error.
+#[utoipa::path(get, path = "/v1/jobs/{id}", tag = "jobs", security(("bearer" = [])),
+    params(("id" = String, Path, description = "Job id (UUIDv4)")),
+    responses(
+        (status = 200, description = "The job", body = JobView),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 404, description = "`NOT_FOUND`: unknown or evicted", body = ErrorBody)))]
+pub async fn get_job(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Json<JobView>, ApiError> {
+    let id = job_id(&raw)?;
+    state.store().get(id).map(|v| Json(JobView::clone(&v))).ok_or_else(|| unknown(id))
+}
+
+/// Cancels a job: a queued one at once, a running one within one optimiser iteration.
+#[utoipa::path(delete, path = "/v1/jobs/{id}", tag = "jobs", security(("bearer" = [])),
+    params(("id" = String, Path, description = "Job id (UUIDv4)")),
+    responses(
+        (status = 200, description = "Already finished; unchanged", body = JobView),
+        (status = 202, description = "Cancellation requested (`cancelled`, or `running` until the next iteration)", body = JobView),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 404, description = "`NOT_FOUND`", body = ErrorBody)))]
+pub async fn cancel(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
+    let id = job_id(&raw)?;
+    let before = state.store().get(id).ok_or_else(|| unknown(id))?;
+    if before.status.is_finished() {
+        return Ok((StatusCode::OK, Json(JobView::clone(&before))).into_response());
+    }
+    let view = state.jobs.cancel(id).ok_or_else(|| unknown(id))?;
+    Ok((StatusCode::ACCEPTED, Json(JobView::clone(&view))).into_response())
+}
+
+fn event_of(view: &JobView) -> Event {
+    let (name, body) = if view.status.is_finished() { (view.status.as_str(), view.clone()) } else { ("progress", view.summary()) };
+    // A JobView always encodes (no maps with non-string keys); fall back to a bare event.
+    Event::default().event(name).json_data(&body).unwrap_or_else(|_| Event::default().event(name))
+}
+
+/// The job's updates as events, ending after the final state or at shutdown.
+fn job_events(rx: tokio::sync::watch::Receiver<Arc<JobView>>) -> impl Stream<Item = Result<Event, Infallible>> {
+    futures_util::stream::unfold(Some((rx, true)), |state| async move {
+        let (mut rx, first) = state?;
+        if !first && rx.changed().await.is_err() {
+            return None;
+        }
+        let view = rx.borrow_and_update().clone();
+        let next = (!view.status.is_finished()).then_some((rx, false));
+        Some((Ok(event_of(&view)), next))
+    })
+}
+
+/// Server-Sent Events: `progress` events (the job without its result) as it runs, then one
+/// `succeeded`, `failed` or `cancelled` event with the whole job, then the stream ends.
+#[utoipa::path(get, path = "/v1/jobs/{id}/events", tag = "jobs", security(("bearer" = [])),
+    params(("id" = String, Path, description = "Job id (UUIDv4)")),
+    responses(
+        (status = 200, description = "`text/event-stream`; each event's data is a `JobView`", content_type = "text/event-stream", body = String),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 404, description = "`NOT_FOUND`", body = ErrorBody)))]
+pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
+    let id = job_id(&raw)?;
+    let rx = state.store().subscribe(id).ok_or_else(|| unknown(id))?;
+    let stream = job_events(rx).take_until(state.shutdown_signal());
+    Ok(Sse::new(stream).keep_alive(KeepAlive::default()).into_response())
+}
+
+/// `/v1/jobs` and `/v1/jobs/{id}[/events]`.
+pub fn router() -> Router<AppState> {
+    Router::new()
+        .route("/v1/jobs", get(list).post(submit))
+        .route("/v1/jobs/{id}", get(get_job).delete(cancel))
+        .route("/v1/jobs/{id}/events", get(events))
+}

@@ -1,0 +1,108 @@
+//! The JSON body extractor: checks the content type, reads the body within the limit and names
+//! the field serde stumbled on, all in the API's error shape.
+
+use axum::body::Bytes;
+use axum::extract::{FromRequest, Request};
+use axum::http::{HeaderMap, StatusCode, header};
+use serde::de::DeserializeOwned;
+
+use super::error::ApiError;
+use crate::error_code::ErrorCode;
+use crate::jobs::ErrorDetail;
+
+/// A JSON request body of type `T`; rejections are [`ApiError`]s.
+#[derive(Debug, Clone)]
+pub struct ApiJson<T>(pub T);
+
+fn is_json(headers: &HeaderMap) -> bool {
+    let Some(value) = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()) else {
+        return false;
+    };
+    let essence = value.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+    match essence.split_once('/') {
+        Some(("application", sub)) => sub == "json" || sub.ends_with("+json"),
+        _ => false,
+    }
+}
+
+impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        if !is_json(req.headers()) {
+            return Err(ApiError::new(ErrorDetail::new(
+                ErrorCode::UnsupportedMediaType,
+                "the body must be JSON, sent with `Content-Type: application/json`",
+            )));
+        }
+        let bytes = Bytes::from_request(req, state).await.map_err(|e| {
+            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+                ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
+            } else {
+                ApiError::with_status(StatusCode::BAD_REQUEST, ErrorDetail::new(ErrorCode::InvalidRequest, e.body_text()))
+            }
+        })?;
+        parse(&bytes, "").map(ApiJson)
+    }
+}
+
+/// Parses `bytes` as `T`; a failure names the field, prefixed with `prefix` (e.g. `requests[2]`).
+/// Not JSON at all → 400; JSON of the wrong shape → 422.
+pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))?;
+    de.end().map_err(|e| rejection(".".to_owned(), &e, prefix))?;
+    Ok(value)
+}
+
+/// Converts `value` to `T`, naming the field at fault under `prefix`.
+pub fn from_value<T: DeserializeOwned>(value: serde_json::Value, prefix: &str) -> Result<T, ApiError> {
+    serde_path_to_error::deserialize(value).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))
+}
+
+fn rejection(path: String, inner: &serde_json::Error, prefix: &str) -> ApiError {
+    let field = match (prefix, path.as_str()) {
+        ("", ".") => None,
+        (p, ".") => Some(p.to_owned()),
+        ("", f) => Some(f.to_owned()),
+        (p, f) => Some(format!("{p}.{f}")),
+    };
+    let status = if inner.is_data() { StatusCode::UNPROCESSABLE_ENTITY } else { StatusCode::BAD_REQUEST };
+    let message = if inner.is_data() || inner.is_syntax() || inner.is_eof() {
+        inner.to_string()
+    } else {
+        format!("the body could not be read: {inner}")
+    };
+    ApiError::with_status(status, ErrorDetail { field, ..ErrorDetail::new(ErrorCode::InvalidRequest, message) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::PlanRequest;
+
+    #[test]
+    fn names_the_nested_field_and_picks_400_or_422() {
+        let e = parse::<PlanRequest>(br#"{"obstacles": [{"center": [0, 0, 0], "radius": "big"}]}"#, "")
+            .expect_err("a string radius is refused");
+        assert_eq!((e.status, e.detail.field.as_deref()), (StatusCode::UNPROCESSABLE_ENTITY, Some("obstacles[0].radius")));
+        let e = parse::<PlanRequest>(b"{\"seed\": ", "").expect_err("truncated JSON is refused");
+        assert_eq!(e.status, StatusCode::BAD_REQUEST);
+        let e = parse::<PlanRequest>(br#"{"colour": 1}"#, "requests[3]").expect_err("unknown field");
+        assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY);
+        assert!(e.detail.message.contains("colour"), "{}", e.detail.message);
+        assert!(e.detail.field.is_some_and(|f| f.starts_with("requests[3]")));
+    }
+
+    #[test]
+    fn json_content_types_are_recognised() {
+        let mut h = HeaderMap::new();
+        assert!(!is_json(&h));
+        h.insert(header::CONTENT_TYPE, "application/json; charset=utf-8".parse().expect("valid header"));
+        assert!(is_json(&h));
+        h.insert(header::CONTENT_TYPE, "application/problem+json".parse().expect("valid header"));
+        assert!(is_json(&h));
+        h.insert(header::CONTENT_TYPE, "text/plain".parse().expect("valid header"));
+        assert!(!is_json(&h));
+    }
+}

@@ -1,0 +1,147 @@
+//! The OpenAPI document, derived with utoipa, served at `/openapi.json` and committed at
+//! `openapi/openapi.json` (regenerate with `EYRIE_WRITE_OPENAPI=1 cargo test --test api_openapi`
+//! or `eyrie serve --print-openapi > openapi/openapi.json`).
+
+use std::sync::OnceLock;
+
+use axum::Router;
+use axum::http::header;
+use axum::response::IntoResponse;
+use axum::routing::get;
+use serde_json::{Value, json};
+use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+use utoipa::{Modify, OpenApi};
+
+use super::{AppState, arms, health, jobs, kinematics, metrics, plan, scenarios, state};
+use crate::limits;
+
+struct BearerToken;
+
+impl Modify for BearerToken {
+    fn modify(&self, openapi: &mut utoipa::openapi::OpenApi) {
+        let scheme = HttpBuilder::new()
+            .scheme(HttpAuthScheme::Bearer)
+            .description(Some("Required on every `/v1` route when the server runs with `EYRIE_API_TOKEN`."))
+            .build();
+        openapi.components.get_or_insert_with(Default::default).add_security_scheme("bearer", SecurityScheme::Http(scheme));
+    }
+}
+
+/// The document's source: every path and the schemas they use.
+#[derive(OpenApi)]
+#[openapi(
+    info(title = "Eyrie", description = "Motion planning for 6-axis arms over HTTP. All lengths mm, angles rad, times s."),
+    paths(
+        plan::plan, plan::batch,
+        jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, super::plots::figure,
+        kinematics::fk,
+        arms::default_arm, scenarios::list, scenarios::get_one,
+        health::healthz, health::readyz, metrics::metrics, openapi_json,
+    ),
+    components(schemas(crate::error_code::ErrorCode, crate::jobs::ErrorDetail, super::ErrorBody, crate::jobs::JobView)),
+    modifiers(&BearerToken),
+    tags(
+        (name = "plan", description = "Synchronous planning"),
+        (name = "jobs", description = "Planning as jobs: progress, events, cancel"),
+        (name = "kinematics", description = "Forward and inverse kinematics, workspace"),
+        (name = "scenarios", description = "Built-in presets"),
+        (name = "operations", description = "Health, readiness, metrics, this document")),
+)]
+pub struct ApiDoc;
+
+/// Every limit a request meets, as `(name, value, what it bounds)`.
+pub fn limit_table() -> Vec<(&'static str, Value, &'static str)> {
+    vec![
+        ("max_body_bytes", json!(state::DEFAULT_MAX_BODY_BYTES), "request body (bytes), default; `EYRIE_MAX_BODY_BYTES`"),
+        ("max_deadline_ms", json!(state::DEFAULT_MAX_DEADLINE_MS), "`deadline_ms`, default; `EYRIE_MAX_DEADLINE_MS`"),
+        ("default_deadline_ms", json!(state::DEFAULT_DEADLINE_MS), "deadline of `POST /v1/plan` without one"),
+        ("max_waypoints", json!(limits::MAX_WAYPOINTS), "`waypoints`"),
+        ("max_population", json!(limits::MAX_POPULATION), "`population`"),
+        ("max_iterations", json!(limits::MAX_ITERATIONS), "`iterations`"),
+        ("max_evaluations", json!(limits::MAX_EVALUATIONS), "population × iterations of one plan"),
+        ("max_obstacles", json!(limits::MAX_OBSTACLES), "`obstacles` items"),
+        ("max_coordinate_mm", json!(limits::MAX_COORDINATE_MM), "magnitude of any coordinate or radius (mm)"),
+        ("min_dt", json!(limits::MIN_DT), "`dt` (s)"),
+        ("max_dt", json!(limits::MAX_DT), "`dt` (s)"),
+        ("max_trajectory_points", json!(limits::MAX_TRAJECTORY_POINTS), "trajectory samples"),
+        ("max_batch", json!(limits::MAX_BATCH), "`requests` of `POST /v1/plan/batch`"),
+        ("max_workspace_samples", json!(limits::MAX_WORKSPACE_SAMPLES), "`samples` of a workspace sweep"),
+        ("max_bench_runs", json!(limits::MAX_BENCH_RUNS), "`runs` of a benchmark"),
+        ("max_joints", json!(crate::kinematics::arm::MAX_JOINTS), "rows of an arm's `dh`"),
+        ("max_page", json!(jobs::MAX_PAGE), "`limit` of `GET /v1/jobs`"),
+    ]
+}
+
+fn set(doc: &mut Value, pointer: &str, key: &str, value: Value) {
+    if let Some(Value::Object(map)) = doc.pointer_mut(pointer) {
+        map.insert(key.to_owned(), value);
+    }
+}
+
+/// Writes the limits into the schemas (so clients and fuzzers see them) and into the info.
+fn add_limits(doc: &mut Value) {
+    let plan = "/components/schemas/PlanRequest/properties";
+    let rows = [
+        ("waypoints", "minimum", json!(1)),
+        ("waypoints", "maximum", json!(limits::MAX_WAYPOINTS)),
+        ("population", "minimum", json!(crate::plan::validate::MIN_POPULATION)),
+        ("population", "maximum", json!(limits::MAX_POPULATION)),
+        ("iterations", "minimum", json!(1)),
+        ("iterations", "maximum", json!(limits::MAX_ITERATIONS)),
+        ("obstacles", "maxItems", json!(limits::MAX_OBSTACLES)),
+        ("deadline_ms", "minimum", json!(1)),
+        ("deadline_ms", "maximum", json!(state::DEFAULT_MAX_DEADLINE_MS)),
+        ("dt", "minimum", json!(limits::MIN_DT)),
+        ("dt", "maximum", json!(limits::MAX_DT)),
+        ("velocity_scaling", "exclusiveMinimum", json!(0)),
+        ("velocity_scaling", "maximum", json!(1)),
+        ("acceleration_scaling", "exclusiveMinimum", json!(0)),
+        ("acceleration_scaling", "maximum", json!(1)),
+        ("clearance", "minimum", json!(0)),
+        ("clearance", "maximum", json!(limits::MAX_COORDINATE_MM)),
+    ];
+    for (field, key, value) in rows {
+        set(doc, &format!("{plan}/{field}"), key, value);
+    }
+    set(doc, "/components/schemas/Sphere/properties/radius", "exclusiveMinimum", json!(0));
+    set(doc, "/components/schemas/Sphere/properties/radius", "maximum", json!(limits::MAX_COORDINATE_MM));
+    let mut text = String::from("\n\n## Limits\n\n| limit | value | bounds |\n| --- | --- | --- |\n");
+    let mut table = serde_json::Map::new();
+    for (name, value, what) in limit_table() {
+        text.push_str(&format!("| `{name}` | {value} | {what} |\n"));
+        table.insert(name.to_owned(), value);
+    }
+    if let Some(Value::String(description)) = doc.pointer_mut("/info/description") {
+        description.push_str(&text);
+    }
+    set(doc, "/info", "x-limits", Value::Object(table));
+}
+
+/// The document as JSON, limits included.
+pub fn document() -> &'static Value {
+    static DOC: OnceLock<Value> = OnceLock::new();
+    DOC.get_or_init(|| {
+        let mut doc = serde_json::to_value(ApiDoc::openapi()).unwrap_or(Value::Null);
+        add_limits(&mut doc);
+        doc
+    })
+}
+
+/// The document as pretty JSON with a final newline, as committed at `openapi/openapi.json`.
+pub fn document_text() -> String {
+    let mut text = serde_json::to_string_pretty(document()).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// This document.
+#[utoipa::path(get, path = "/openapi.json", tag = "operations",
+    responses((status = 200, description = "The OpenAPI document", content_type = "application/json", body = Object)))]
+pub async fn openapi_json() -> impl IntoResponse {
+    ([(header::CONTENT_TYPE, "application/json")], document_text())
+}
+
+/// `GET /openapi.json`.
+pub fn router() -> Router<AppState> {
+    Router::new().route("/openapi.json", get(openapi_json))
+}

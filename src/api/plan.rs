@@ -1,0 +1,175 @@
+//! `POST /v1/plan` (one plan, answered within a deadline) and `POST /v1/plan/batch`.
+//!
+//! The planning runs on the worker pool, never on the async runtime. The request's deadline
+//! counts from arrival, queueing included. A client that disconnects drops the handler's
+//! future, and with it a guard that raises the plan's cancellation flag.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use axum::Json;
+use axum::Router;
+use axum::extract::State;
+use axum::http::StatusCode;
+use axum::routing::post;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::AppState;
+use super::error::{ApiError, ErrorBody};
+use super::json::{ApiJson, from_value};
+use super::metrics::Metrics;
+use crate::jobs::ErrorDetail;
+use crate::limits::MAX_BATCH;
+use crate::plan::execute::execute;
+use crate::plan::{PlanError, PlanRequest, PlanResult};
+use crate::planning::RunControl;
+
+/// How long past its deadline a plan's answer is awaited before the handler gives up with
+/// `TIMED_OUT` (the planner checks its deadline once per iteration).
+pub const DEADLINE_GRACE: Duration = Duration::from_secs(1);
+
+/// Raises a cancellation flag when dropped: a client that goes away cancels its work.
+pub struct CancelOnDrop(pub Arc<AtomicBool>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Runs `execute` on the calling worker thread and records its duration.
+pub fn timed_execute(metrics: &Metrics, request: &PlanRequest, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    let started = Instant::now();
+    let outcome = execute(request, control);
+    metrics.observe_plan_seconds(started.elapsed().as_secs_f64());
+    outcome
+}
+
+/// Plans `request` on the pool within `deadline_ms` from now. The outer error is the
+/// service's (overloaded, worker panicked, deadline passed); the inner one the planner's.
+pub async fn plan_on_pool(state: &AppState, mut request: PlanRequest, deadline_ms: u64) -> Result<PlanResult, ApiError> {
+    let deadline = Instant::now() + Duration::from_millis(deadline_ms);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let _cancel_on_drop = CancelOnDrop(cancel.clone());
+    let (metrics, flag) = (state.metrics.clone(), cancel.clone());
+    let answer = state.jobs.run_sync(cancel, move || {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(PlanError::TimedOut { deadline_ms });
+        }
+        request.deadline_ms = Some(u64::try_from(left.as_millis()).unwrap_or(u64::MAX).max(1));
+        let mut control = RunControl::new(Some(&flag), None);
+        timed_execute(&metrics, &request, &mut control).map_err(|e| match e {
+            PlanError::TimedOut { .. } => PlanError::TimedOut { deadline_ms },
+            other => other,
+        })
+    })?;
+    match tokio::time::timeout_at((deadline + DEADLINE_GRACE).into(), answer).await {
+        Ok(Ok(outcome)) => outcome.map_err(ApiError::from),
+        Ok(Err(_)) => Err(ApiError::internal("a plan's worker panicked")),
+        Err(_) => Err(ApiError::timed_out(deadline_ms)),
+    }
+}
+
+/// Plans one request synchronously.
+#[utoipa::path(post, path = "/v1/plan", tag = "plan", security(("bearer" = [])),
+    request_body(content = PlanRequest, description = "A plan request; see the schema for defaults and limits"),
+    responses(
+        (status = 200, description = "The plan", body = PlanResult),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`: token missing or wrong (when the server has one)", body = ErrorBody),
+        (status = 409, description = "`CANCELLED`: the server cancelled the plan (shutdown)", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`: body over the limit", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`: not `application/json`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST` (a field is wrong; `field` names it), `START_IN_COLLISION`, \
+            `GOAL_IN_COLLISION`, `START_UNREACHABLE`, `GOAL_UNREACHABLE`, `NO_IK_SOLUTION` or `PLANNING_FAILED`", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED`: every worker busy and the queue full; see `Retry-After`", body = ErrorBody,
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
+        (status = 500, description = "`INTERNAL`", body = ErrorBody),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
+        (status = 504, description = "`TIMED_OUT`: the deadline passed", body = ErrorBody)))]
+pub async fn plan(State(state): State<AppState>, ApiJson(request): ApiJson<PlanRequest>) -> Result<Json<PlanResult>, ApiError> {
+    let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
+    plan_on_pool(&state, request, deadline_ms).await.map(Json)
+}
+
+/// Many plan requests at once.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"requests": [{"scenario": "paper/one", "seed": 1}, {"scenario": "paper/two", "seed": 2}]}))]
+pub struct BatchRequest {
+    /// The plan requests, 1 to 32 (`MAX_BATCH`). Each is checked on its own, so one malformed
+    /// item fails no other.
+    #[schema(value_type = Vec<PlanRequest>, min_items = 1, max_items = 32)]
+    pub requests: Vec<serde_json::Value>,
+}
+
+/// One item's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct BatchItem {
+    /// The HTTP status this item would have had alone.
+    pub status: u16,
+    /// The plan, when `status` is 200.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub result: Option<PlanResult>,
+    /// The error otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<ErrorDetail>,
+}
+
+impl From<Result<PlanResult, ApiError>> for BatchItem {
+    fn from(outcome: Result<PlanResult, ApiError>) -> Self {
+        match outcome {
+            Ok(result) => Self { status: StatusCode::OK.as_u16(), result: Some(result), error: None },
+            Err(e) => Self { status: e.status.as_u16(), result: None, error: Some(e.detail) },
+        }
+    }
+}
+
+/// The outcome of every item, in request order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct BatchResponse {
+    /// One entry per request.
+    pub results: Vec<BatchItem>,
+}
+
+async fn batch_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<PlanResult, ApiError> {
+    let request: PlanRequest = from_value(value, &format!("requests[{index}]"))?;
+    let deadline_ms = state.config.deadline_ms(request.deadline_ms).map_err(|mut e| {
+        e.detail.field = Some(format!("requests[{index}].deadline_ms"));
+        e
+    })?;
+    plan_on_pool(state, request, deadline_ms).await.map_err(|mut e| {
+        if let Some(field) = e.detail.field.take() {
+            e.detail.field = Some(format!("requests[{index}].{field}"));
+        }
+        e
+    })
+}
+
+/// Plans up to 32 requests concurrently on the pool; each item gets its own result or error.
+#[utoipa::path(post, path = "/v1/plan/batch", tag = "plan", security(("bearer" = [])),
+    request_body = BatchRequest,
+    responses(
+        (status = 200, description = "One outcome per item (an item that could not be queued has status 429)", body = BatchResponse),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST`: no `requests`, or more than 32", body = ErrorBody)))]
+pub async fn batch(State(state): State<AppState>, ApiJson(batch): ApiJson<BatchRequest>) -> Result<Json<BatchResponse>, ApiError> {
+    let n = batch.requests.len();
+    if n == 0 || n > MAX_BATCH {
+        return Err(ApiError::invalid("requests", format!("must hold 1 to {MAX_BATCH} plan requests, got {n}")));
+    }
+    let items = batch.requests.into_iter().enumerate().map(|(i, value)| batch_item(&state, i, value));
+    let results = futures_util::future::join_all(items).await.into_iter().map(BatchItem::from).collect();
+    Ok(Json(BatchResponse { results }))
+}
+
+/// `POST /v1/plan`, `POST /v1/plan/batch`.
+pub fn router() -> Router<AppState> {
+    Router::new().route("/v1/plan", post(plan)).route("/v1/plan/batch", post(batch))
+}

@@ -1,0 +1,131 @@
+//! `GET /v1/jobs/{id}/plots/{figure}`: a finished job's figures as SVG (`image/svg+xml`):
+//! `convergence.svg` for plan and benchmark jobs, `path.svg` and `joints.svg` for plan jobs.
+
+use axum::Router;
+use axum::extract::{Path, Query, State};
+use axum::http::header;
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use serde::Deserialize;
+use serde_json::json;
+use utoipa::IntoParams;
+
+use super::AppState;
+use super::error::{ApiError, ErrorBody};
+use super::jobs::job_id;
+use crate::error_code::ErrorCode;
+use crate::jobs::{ErrorDetail, JobOutput, JobStatus};
+use crate::kinematics::ArmSpec;
+use crate::plan::PlanResult;
+use crate::plots;
+
+/// The figures a job can have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Figure {
+    Convergence,
+    Path,
+    Joints,
+}
+
+impl Figure {
+    /// The figure named by the last path segment, e.g. `path.svg`.
+    fn parse(file: &str) -> Option<Self> {
+        match file {
+            "convergence.svg" => Some(Figure::Convergence),
+            "path.svg" => Some(Figure::Path),
+            "joints.svg" => Some(Figure::Joints),
+            _ => None,
+        }
+    }
+}
+
+/// Query of the plots endpoint.
+#[derive(Debug, Clone, Default, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct PlotParams {
+    /// Benchmark jobs only: the scenario whose convergence to draw (default: the first).
+    pub scenario: Option<String>,
+}
+
+/// `404 NOT_FOUND` for a figure the job does not have, with the reason in `details`.
+fn missing(message: String, reason: &str) -> ApiError {
+    ApiError::new(ErrorDetail { details: Some(json!({ "reason": reason })), ..ErrorDetail::new(ErrorCode::NotFound, message) })
+}
+
+/// The SVG of `figure` for a plan result.
+fn plan_figure(result: &PlanResult, figure: Figure) -> Result<String, ApiError> {
+    let drawn = match figure {
+        Figure::Convergence => {
+            let title = format!("Convergence of {} (seed {})", result.algorithm.as_str().to_uppercase(), result.seed);
+            plots::convergence_svg(&title, &[plots::plan_curve(result)])
+        }
+        Figure::Path => plots::path_svg(result, &result.obstacles),
+        Figure::Joints => {
+            let Some(trajectory) = &result.trajectory else {
+                let why: Vec<&str> = result.warnings.iter().map(|w| w.message.as_str()).collect();
+                let why = if why.is_empty() { String::new() } else { format!(": {}", why.join("; ")) };
+                return Err(missing(format!("this plan has no trajectory, so no joints figure{why}"), "NO_TRAJECTORY"));
+            };
+            let names = &trajectory.joint_names;
+            let arm = ArmSpec::paper();
+            let arm = if arm.dof() == names.len() { arm } else { limitless(names.len()) };
+            plots::joints_svg(trajectory, &arm)
+        }
+    };
+    drawn.map_err(|e| ApiError::internal(&format!("plot: {e}")))
+}
+
+/// An arm description used only for its limits when the plan's arm is not the paper's: no
+/// limits to draw, so every limit is infinite (and skipped by the figure's range).
+fn limitless(dof: usize) -> ArmSpec {
+    let mut arm = ArmSpec::paper();
+    arm.joint_limits = vec![crate::kinematics::JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof];
+    arm.max_velocity = vec![f64::INFINITY; dof];
+    arm.max_acceleration = vec![f64::INFINITY; dof];
+    arm
+}
+
+/// A finished job's figure as SVG.
+#[utoipa::path(get, path = "/v1/jobs/{id}/plots/{figure}", tag = "jobs", security(("bearer" = [])),
+    params(
+        ("id" = String, Path, description = "Job id (UUIDv4)"),
+        ("figure" = String, Path, description = "`convergence.svg` (plan and benchmark jobs), `path.svg` or `joints.svg` (plan jobs)"),
+        PlotParams),
+    responses(
+        (status = 200, description = "The figure", content_type = "image/svg+xml", body = String),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 404, description = "`NOT_FOUND`: unknown job or figure, a job without a result yet, \
+            or a figure the job does not have (`details.reason`: `NOT_FINISHED`, `NO_TRAJECTORY`, `NOT_A_PLAN`, \
+            `UNKNOWN_SCENARIO`)", body = ErrorBody)))]
+pub async fn figure(
+    State(state): State<AppState>,
+    Path((raw, file)): Path<(String, String)>,
+    Query(params): Query<PlotParams>,
+) -> Result<Response, ApiError> {
+    let id = job_id(&raw)?;
+    let Some(figure) = Figure::parse(&file) else {
+        return Err(ApiError::not_found(format!(
+            "no figure `{file}`: choose convergence.svg, path.svg or joints.svg"
+        )));
+    };
+    let job = state.store().get(id).ok_or_else(|| ApiError::not_found(format!("no job with id `{id}`")))?;
+    let Some(output) = &job.result else {
+        let status = job.status;
+        let message = if status == JobStatus::Succeeded {
+            format!("job `{id}` has no result")
+        } else {
+            format!("job `{id}` is {}; its figures exist once it has succeeded", status.as_str())
+        };
+        return Err(missing(message, "NOT_FINISHED"));
+    };
+    let svg = match output {
+        JobOutput::Plan(result) => plan_figure(result, figure)?,
+    };
+    let _ = params.scenario;
+    Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
+}
+
+/// The router of the plots endpoint.
+pub fn router() -> Router<AppState> {
+    Router::new().route("/v1/jobs/{id}/plots/{figure}", get(figure))
+}

@@ -1,0 +1,150 @@
+//! Inverse kinematics, one entry point: [`solve`] picks the closed form for UR-type arms and the
+//! numerical solver otherwise (or the one asked for), and returns every solution it found.
+//!
+//! ```
+//! use eyrie::kinematics::{ArmSpec, ik, tool_pose};
+//! let arm = ArmSpec::paper();
+//! let q = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];
+//! let result = ik::solve(&arm, &tool_pose(&arm, &q), Some(&q), ik::IkMethod::Auto).unwrap();
+//! assert_eq!(result.method, ik::IkMethod::Analytic);
+//! assert!(result.solutions[0].joints.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9));
+//! ```
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::KinematicsError;
+use super::arm::ArmSpec;
+use super::ik_analytic::AnalyticIk;
+use super::ik_numeric::{NumericIk, NumericOptions};
+use super::ik_types::{IkSolution, Unreachable};
+use crate::math::{Iso3, Real};
+
+/// Which solver to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum IkMethod {
+    /// The closed form when the arm is UR-type, else the numerical solver.
+    #[default]
+    Auto,
+    /// The closed form (up to 8 solutions); an error for arms that are not UR-type.
+    Analytic,
+    /// Damped least squares with seeded restarts (one solution).
+    Numeric,
+}
+
+/// The outcome of [`solve`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct IkResult {
+    /// The solver that ran (`analytic` or `numeric`, never `auto`).
+    pub method: IkMethod,
+    /// Solutions within the joint limits, nearest the seed first; empty when unreachable.
+    pub solutions: Vec<IkSolution>,
+    /// The pose is at the wrist singularity (`|sin θ5| ≈ 0`): θ6 was taken from the seed.
+    pub singular: bool,
+    /// Why there is no solution (code, message and numbers), when `solutions` is empty.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unreachable: Option<Unreachable>,
+}
+
+impl IkResult {
+    /// The solution nearest the seed (the first), if any.
+    pub fn best(&self) -> Option<&IkSolution> {
+        self.solutions.first()
+    }
+
+    /// The solution of closed-form branch `index` (0-7, `4·shoulder + 2·wrist + elbow`), if found.
+    pub fn branch(&self, index: u8) -> Option<&IkSolution> {
+        self.solutions.iter().find(|s| s.branch.is_some_and(|b| b.index == index))
+    }
+}
+
+/// Every joint solution (rad) of a validated `arm` for the tool pose `target` (mm), with the
+/// default numerical budget ([`NumericOptions::default`]). `seed` (rad, one per joint, within
+/// the limits) orders the solutions, picks θ6 at the wrist singularity and starts the
+/// numerical search. Errors name the field: `seed`, `target` or `method`.
+pub fn solve(arm: &ArmSpec, target: &Iso3, seed: Option<&[Real]>, method: IkMethod) -> Result<IkResult, KinematicsError> {
+    solve_with(arm, target, seed, method, &NumericOptions::default())
+}
+
+/// [`solve`] with an explicit numerical budget.
+pub fn solve_with(
+    arm: &ArmSpec,
+    target: &Iso3,
+    seed: Option<&[Real]>,
+    method: IkMethod,
+    numeric: &NumericOptions,
+) -> Result<IkResult, KinematicsError> {
+    if let Some(seed) = seed {
+        arm.validate_joints("seed", seed)?;
+    }
+    let finite = target.translation.vector.iter().chain(target.rotation.coords.iter()).all(|v| v.is_finite());
+    if !finite {
+        return Err(KinematicsError::field("target", "position and orientation must be finite"));
+    }
+    let analytic = match method {
+        IkMethod::Numeric => None,
+        IkMethod::Auto => AnalyticIk::new(arm).ok(),
+        IkMethod::Analytic => Some(AnalyticIk::new(arm).map_err(|why| {
+            KinematicsError::field("method", format!("the closed form needs a UR-type arm: {why}"))
+        })?),
+    };
+    Ok(match analytic {
+        Some(solver) => {
+            let out = solver.solve(target, seed);
+            IkResult { method: IkMethod::Analytic, solutions: out.solutions, singular: out.singular, unreachable: out.unreachable }
+        }
+        None => {
+            let out = NumericIk::new(arm).solve(target, seed, numeric);
+            IkResult {
+                method: IkMethod::Numeric,
+                solutions: out.solution.into_iter().collect(),
+                singular: false,
+                unreachable: out.unreachable,
+            }
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::fk::tool_pose;
+
+    #[test]
+    fn auto_picks_numeric_for_a_non_ur_arm() {
+        let mut arm = ArmSpec::paper();
+        arm.dh[4].a = 20.0;
+        let q = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];
+        let r = solve(&arm, &tool_pose(&arm, &q), None, IkMethod::Auto).expect("valid");
+        assert_eq!(r.method, IkMethod::Numeric);
+        assert_eq!(r.solutions.len(), 1);
+        let err = solve(&arm, &tool_pose(&arm, &q), None, IkMethod::Analytic).expect_err("not UR");
+        assert!(err.to_string().starts_with("method: "), "{err}");
+    }
+
+    #[test]
+    fn tool_transform_is_subtracted_first() {
+        let mut arm = ArmSpec::paper();
+        arm.tool = Some(crate::kinematics::ToolTransform { position: [10.0, -5.0, 80.0], quaternion: [0.0, 0.0, 0.38268343236508984, 0.9238795325112867] });
+        let q = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];
+        let target = tool_pose(&arm, &q);
+        for method in [IkMethod::Analytic, IkMethod::Numeric] {
+            let r = solve(&arm, &target, Some(&q), method).expect("valid");
+            let got = &r.best().expect("reachable").joints;
+            assert!(got.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-6), "{method:?} {got:?}");
+        }
+    }
+
+    #[test]
+    fn bad_seed_names_the_field() {
+        let arm = ArmSpec::paper();
+        let err = solve(&arm, &Iso3::identity(), Some(&[0.0; 5]), IkMethod::Auto).expect_err("short");
+        assert!(err.to_string().starts_with("seed"));
+    }
+
+    #[test]
+    fn method_serialises_snake_case() {
+        assert_eq!(serde_json::to_string(&IkMethod::Analytic).ok().as_deref(), Some("\"analytic\""));
+    }
+}

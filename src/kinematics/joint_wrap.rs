@@ -1,0 +1,70 @@
+//! Joint angles modulo 2π: the `±2π` variants of a solution that fit the joint limits, and the
+//! distance used to rank solutions against a seed.
+
+use super::arm::JointLimit;
+use crate::math::{Real, TAU};
+
+/// The variant `q + 2πk` within `limit` nearest to `reference` (rad), or `None` when no
+/// variant fits. A tolerance of 1e-12 rad absorbs round-off at the limits.
+#[inline]
+pub fn nearest_variant(q: Real, limit: &JointLimit, reference: Real) -> Option<Real> {
+    const EPS: Real = 1e-12;
+    let k_lo = ((limit.min - EPS - q) / TAU).ceil();
+    let k_hi = ((limit.max + EPS - q) / TAU).floor();
+    if k_lo > k_hi {
+        return None;
+    }
+    let k = ((reference - q) / TAU).round().clamp(k_lo, k_hi);
+    Some((q + TAU * k).clamp(limit.min, limit.max))
+}
+
+/// Shifts every joint of `q` by multiples of 2π to the in-limit variant nearest `reference`
+/// (rad). Returns `false`, leaving `q` partly shifted, when some joint has no such variant.
+pub fn fit_to_limits(q: &mut [Real], limits: &[JointLimit], reference: &[Real]) -> bool {
+    for ((qi, limit), &r) in q.iter_mut().zip(limits).zip(reference) {
+        match nearest_variant(*qi, limit, r) {
+            Some(v) => *qi = v,
+            None => return false,
+        }
+    }
+    true
+}
+
+/// The middle of every joint range (rad): the reference when no seed is given.
+pub fn mid_range(limits: &[JointLimit]) -> Vec<Real> {
+    limits.iter().map(|l| 0.5 * (l.min + l.max)).collect()
+}
+
+/// Squared Euclidean distance between two joint vectors (rad²).
+#[inline]
+pub fn distance_squared(a: &[Real], b: &[Real]) -> Real {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FULL: JointLimit = JointLimit { min: -TAU, max: TAU };
+
+    #[test]
+    fn picks_the_variant_nearest_the_reference() {
+        let v = nearest_variant(3.0, &FULL, -3.0).expect("fits");
+        assert!((v - (3.0 - TAU)).abs() < 1e-12);
+        assert_eq!(nearest_variant(3.0, &FULL, 3.5), Some(3.0));
+    }
+
+    #[test]
+    fn drops_angles_no_variant_of_which_fits() {
+        let narrow = JointLimit { min: -0.5, max: 0.5 };
+        assert_eq!(nearest_variant(1.0, &narrow, 0.0), None);
+        let v = nearest_variant(TAU + 0.2, &narrow, 0.0).expect("0.2 fits");
+        assert!((v - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reference_beyond_the_limits_clamps_to_the_nearest_fitting_variant() {
+        let v = nearest_variant(0.0, &FULL, 100.0).expect("fits");
+        assert!((v - TAU).abs() < 1e-12);
+    }
+}

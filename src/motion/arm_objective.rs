@@ -1,0 +1,186 @@
+//! The arm-mode objective: joint-space waypoints between a fixed start and goal, scored by the
+//! tool path length (mm) plus a collision penalty over every link capsule.
+//!
+//! Each straight joint motion is sampled coarsely, so that no point of the arm moves more than
+//! [`ArmObjective::step_mm`] between samples (by the certificate's movement bound). At each
+//! sample the penalty adds [`DEPTH_WEIGHT`] per mm that any capsule comes closer than
+//! `margin` to a sphere (or to a non-adjacent capsule), and [`COLLISION_OFFSET`] once if any
+//! sample does. So a value below `COLLISION_OFFSET` means the coarse check found the path free;
+//! the certified check runs on the result afterwards.
+
+use parry3d_f64::math::Vector;
+
+use super::certificate::MotionBound;
+use super::collision::{Clearances, CollisionModel};
+use crate::kinematics::ArmSpec;
+use crate::math::{PI, Real};
+use crate::planning::Objective;
+
+/// Added once when any coarse sample penetrates the inflated obstacles (mm-equivalent).
+pub const COLLISION_OFFSET: Real = 1.0e6;
+/// Penalty per mm of penetration at each sample.
+pub const DEPTH_WEIGHT: Real = 100.0;
+/// Half-width (rad) of each waypoint's search box around the straight start–goal line.
+pub const SEARCH_HALF_WIDTH: Real = PI;
+/// Most coarse samples per straight joint motion.
+const MAX_SAMPLES_PER_EDGE: usize = 256;
+
+/// Joint-space waypoint search for one arm-mode problem; implements [`Objective`].
+#[derive(Debug, Clone)]
+pub struct ArmObjective<'a> {
+    model: &'a CollisionModel,
+    bound: &'a MotionBound,
+    start: Vec<Real>,
+    goal: Vec<Real>,
+    waypoints: usize,
+    lower: Vec<Real>,
+    upper: Vec<Real>,
+    /// Largest movement (mm) of any arm point between coarse samples.
+    pub step_mm: Real,
+    /// Extra distance (mm) the search keeps from obstacles, so the certified check passes.
+    pub margin: Real,
+}
+
+/// What one path scores, split into its parts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// Tool path length over the coarse samples (mm).
+    pub length: Real,
+    /// Summed penetration depth into the inflated obstacles over the samples (mm).
+    pub penetration: Real,
+}
+
+impl Score {
+    /// The objective value: `length + DEPTH_WEIGHT·penetration (+ COLLISION_OFFSET if any)`.
+    pub fn value(&self) -> Real {
+        let offset = if self.penetration > 0.0 { COLLISION_OFFSET } else { 0.0 };
+        self.length + DEPTH_WEIGHT * self.penetration + offset
+    }
+}
+
+impl<'a> ArmObjective<'a> {
+    /// The search over `waypoints` joint vectors between `start` and `goal` (rad), each within
+    /// `SEARCH_HALF_WIDTH` of the straight line and within the joint limits.
+    pub fn new(
+        arm: &ArmSpec,
+        model: &'a CollisionModel,
+        bound: &'a MotionBound,
+        start: &[Real],
+        goal: &[Real],
+        waypoints: usize,
+    ) -> Self {
+        let n = start.len();
+        let mut lower = Vec::with_capacity(n * waypoints);
+        let mut upper = Vec::with_capacity(n * waypoints);
+        for w in 0..waypoints {
+            let t = (w + 1) as Real / (waypoints + 1) as Real;
+            for (j, lim) in arm.joint_limits.iter().enumerate() {
+                let mid = start[j] + t * (goal[j] - start[j]);
+                lower.push((mid - SEARCH_HALF_WIDTH).max(lim.min));
+                upper.push((mid + SEARCH_HALF_WIDTH).min(lim.max));
+            }
+        }
+        Self {
+            model,
+            bound,
+            start: start.to_vec(),
+            goal: goal.to_vec(),
+            waypoints,
+            lower,
+            upper,
+            step_mm: 40.0,
+            margin: 5.0,
+        }
+    }
+
+    /// The joint path `start, waypoints of x…, goal` (rad).
+    pub fn path(&self, x: &[Real]) -> Vec<Vec<Real>> {
+        let mut path = Vec::with_capacity(self.waypoints + 2);
+        path.push(self.start.clone());
+        path.extend(x.chunks(self.start.len()).map(<[Real]>::to_vec));
+        path.push(self.goal.clone());
+        path
+    }
+
+    /// Scores the joint polyline `path` (rad) by coarse sampling.
+    pub fn score_path(&self, path: &[Vec<Real>]) -> Score {
+        let mut pts: Vec<Vector> = Vec::with_capacity(2 * self.model.dof() + 2);
+        let mut clear = Clearances::default();
+        let mut q = vec![0.0; self.start.len()];
+        let mut dq = vec![0.0; self.start.len()];
+        let mut score = Score { length: 0.0, penetration: 0.0 };
+        let mut prev_tool: Option<Vector> = None;
+        for (e, w) in path.windows(2).enumerate() {
+            for ((d, a), b) in dq.iter_mut().zip(&w[0]).zip(&w[1]) {
+                *d = b - a;
+            }
+            let steps = ((self.bound.max_movement(&dq) / self.step_mm).ceil() as usize).clamp(1, MAX_SAMPLES_PER_EDGE);
+            let first = if e == 0 { 0 } else { 1 };
+            for k in first..=steps {
+                let t = k as Real / steps as Real;
+                for ((qi, a), d) in q.iter_mut().zip(&w[0]).zip(&dq) {
+                    *qi = a + t * d;
+                }
+                self.model.clearances_into(&q, &mut pts, &mut clear);
+                let tool = pts[pts.len() - 1];
+                if let Some(p) = prev_tool {
+                    score.length += p.distance(tool);
+                }
+                prev_tool = Some(tool);
+                score.penetration += clear.capsule.iter().chain(&clear.pair).map(|c| (self.margin - c).max(0.0)).sum::<Real>();
+            }
+        }
+        score
+    }
+}
+
+impl Objective for ArmObjective<'_> {
+    fn dim(&self) -> usize {
+        self.lower.len()
+    }
+
+    fn lower(&self) -> &[Real] {
+        &self.lower
+    }
+
+    fn upper(&self) -> &[Real] {
+        &self.upper
+    }
+
+    fn value(&self, x: &[Real]) -> Real {
+        self.score_path(&self.path(x)).value()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Sphere;
+
+    #[test]
+    fn free_straight_motion_scores_its_tool_length() {
+        let arm = ArmSpec::paper();
+        let model = CollisionModel::new(&arm, &[], 0.0);
+        let bound = MotionBound::new(&arm);
+        // Only joint 1 turns by 0.5 rad at q = 0: the flange circles the base axis at radius
+        // |(0, -174)| = 174 mm (FK of q = 0 is (0, -174, 530)), an arc of 87 mm.
+        let start = vec![0.0; 6];
+        let mut goal = start.clone();
+        goal[0] = 0.5;
+        let obj = ArmObjective::new(&arm, &model, &bound, &start, &goal, 1);
+        let mid: Vec<Real> = start.iter().zip(&goal).map(|(a, b)| 0.5 * (a + b)).collect();
+        let s = obj.score_path(&obj.path(&mid));
+        assert_eq!(s.penetration, 0.0);
+        assert!((s.length - 87.0).abs() < 0.5, "{}", s.length);
+    }
+
+    #[test]
+    fn a_sphere_on_the_path_costs_the_offset() {
+        let arm = ArmSpec::paper();
+        let sphere = [Sphere { center: [0.0, -174.0, 530.0], radius: 50.0 }];
+        let model = CollisionModel::new(&arm, &sphere, 0.0);
+        let bound = MotionBound::new(&arm);
+        let obj = ArmObjective::new(&arm, &model, &bound, &[0.0; 6], &[0.1; 6], 1);
+        assert!(obj.value(&[0.05; 6]) > COLLISION_OFFSET);
+    }
+}

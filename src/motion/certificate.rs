@@ -1,0 +1,253 @@
+//! Continuous collision checking with a certificate, not samples.
+//!
+//! **The bound.** Joint `j` turns the links after it about its axis, which passes through the
+//! polyline point `P[f_j]` (`f_j = 2j + 1` for standard D-H: the point after the `d` offset;
+//! `f_j = 2j + 2` for modified D-H: the frame origin on axis `j`). A point `p` on capsule
+//! segment `s ≥ f_j` moves at speed at most `|q̇_j| · |p − P[f_j]|` from that joint, and
+//! `|p − P[f_j]| ≤ R_{s,j} = Σ_{m = f_j}^{s} len(m)`, the chain length from the axis to the
+//! segment's far end: a constant of the arm, the same in every configuration. Along the
+//! straight joint-space motion `q(t) = q_a + t Δq`, `t ∈ [0, 1]`, every point of capsule `s`
+//! therefore moves at most `M_s(Δq) = Σ_j R_{s,j} |Δq_j|` (mm).
+//!
+//! **The certificate.** With the clearances `c_a`, `c_b` of a capsule measured at both ends of
+//! an interval, it cannot touch a sphere inside the interval when `c_a + c_b > M_s(Δq)`: a
+//! point at fraction `t` has moved at most `t M` from one end and `(1 − t) M` from the other.
+//! Otherwise the interval is bisected and the midpoint measured. A non-positive clearance at a
+//! sample is a collision; an interval that stays uncertified below `MIN_STEP` is refused.
+//! Self-collision pairs use the relative bound: only the joints between the two capsules move
+//! one relative to the other.
+
+use parry3d_f64::math::Vector;
+
+use super::collision::{Clearances, CollisionModel};
+use crate::kinematics::{ArmSpec, DhConvention};
+use crate::math::Real;
+
+/// Shortest interval, as a fraction of the edge, the bisection may reach.
+const MIN_STEP: Real = 1e-9;
+/// Most configurations one edge check may measure.
+const MAX_SAMPLES: usize = 200_000;
+
+/// The per-capsule, per-joint movement bounds `R_{s,j}` (mm/rad) of one arm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionBound {
+    /// Per polyline segment (all `2n + 1`), per joint: mm of movement per rad.
+    per_segment: Vec<Vec<Real>>,
+    /// First segment each joint moves.
+    first_moved: Vec<usize>,
+}
+
+impl MotionBound {
+    /// The bounds for `arm` from its D-H lengths and tool offset.
+    pub fn new(arm: &ArmSpec) -> Self {
+        let n = arm.dof();
+        let mut lengths = Vec::with_capacity(2 * n + 1);
+        for r in &arm.dh {
+            match arm.convention {
+                DhConvention::Standard => lengths.extend([r.d.abs(), r.a.abs()]),
+                DhConvention::Modified => lengths.extend([r.a.abs(), r.d.abs()]),
+            }
+        }
+        lengths.push(arm.tool.map_or(0.0, |t| Vector::from_array(t.position).length()));
+        let first_moved: Vec<usize> = (0..n)
+            .map(|j| match arm.convention {
+                DhConvention::Standard => 2 * j + 1,
+                DhConvention::Modified => 2 * j + 2,
+            })
+            .collect();
+        let per_segment = (0..lengths.len())
+            .map(|s| {
+                first_moved.iter().map(|&f| if s >= f { lengths[f..=s].iter().sum() } else { 0.0 }).collect()
+            })
+            .collect();
+        Self { per_segment, first_moved }
+    }
+
+    /// Bound on how far any point of polyline segment `segment` moves along the straight
+    /// joint motion by `dq` (rad), in mm.
+    pub fn segment_movement(&self, segment: usize, dq: &[Real]) -> Real {
+        self.per_segment[segment].iter().zip(dq).map(|(r, d)| r * d.abs()).sum()
+    }
+
+    /// Bound on how far the tool point moves along the straight joint motion by `dq` (mm).
+    pub fn tool_movement(&self, dq: &[Real]) -> Real {
+        self.segment_movement(self.per_segment.len() - 1, dq)
+    }
+
+    /// Bound on how far segment `later` moves relative to the link carrying segment `earlier`
+    /// along the straight joint motion by `dq` (mm): only joints moving `later` but not
+    /// `earlier` count.
+    pub fn relative_movement(&self, earlier: usize, later: usize, dq: &[Real]) -> Real {
+        self.per_segment[later]
+            .iter()
+            .zip(dq)
+            .zip(&self.first_moved)
+            .filter(|(_, f)| **f > earlier)
+            .map(|((r, d), _)| r * d.abs())
+            .sum()
+    }
+
+    /// The largest movement bound over all segments for `dq` (mm).
+    pub fn max_movement(&self, dq: &[Real]) -> Real {
+        (0..self.per_segment.len()).map(|s| self.segment_movement(s, dq)).fold(0.0, Real::max)
+    }
+}
+
+/// What the certified check of one straight joint motion found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EdgeCheck {
+    /// Certified free; the smallest clearance measured at the samples (mm), and how many
+    /// configurations were measured.
+    Free {
+        /// Smallest clearance at the samples (mm).
+        min_clearance: Real,
+        /// Configurations measured, both ends included.
+        samples: usize,
+    },
+    /// A sample is in collision (clearance ≤ 0) at fraction `t` of the motion.
+    Collision {
+        /// Fraction of the motion, in [0, 1].
+        t: Real,
+        /// The clearance found there (mm).
+        clearance: Real,
+    },
+    /// The bisection could not certify the motion (it grazes an obstacle) near fraction `t`.
+    Uncertified {
+        /// Fraction of the motion, in [0, 1].
+        t: Real,
+    },
+}
+
+impl EdgeCheck {
+    /// True when the motion is certified free.
+    pub fn is_free(&self) -> bool {
+        matches!(self, EdgeCheck::Free { .. })
+    }
+}
+
+/// Reusable buffers for [`certify_edge`].
+#[derive(Debug, Default)]
+pub struct Scratch {
+    pts: Vec<Vector>,
+    q: Vec<Real>,
+    store: Vec<Clearances>,
+    stack: Vec<(Real, Real, usize, usize)>,
+}
+
+/// Certifies the straight joint motion `qa → qb` (rad) against `model`, by the bound above.
+pub fn certify_edge(model: &CollisionModel, bound: &MotionBound, qa: &[Real], qb: &[Real], s: &mut Scratch) -> EdgeCheck {
+    let dq: Vec<Real> = qa.iter().zip(qb).map(|(a, b)| b - a).collect();
+    let capsule_m: Vec<Real> = model.capsules().iter().map(|c| bound.segment_movement(c.segment, &dq)).collect();
+    let pair_m: Vec<Real> = model
+        .self_pairs()
+        .iter()
+        .map(|&(i, j)| bound.relative_movement(model.capsules()[i].segment, model.capsules()[j].segment, &dq))
+        .collect();
+    s.store.clear();
+    s.stack.clear();
+    let measure = |t: Real, s: &mut Scratch| -> usize {
+        s.q.clear();
+        s.q.extend(qa.iter().zip(&dq).map(|(a, d)| a + t * d));
+        let mut c = Clearances::default();
+        model.clearances_into(&s.q, &mut s.pts, &mut c);
+        s.store.push(c);
+        s.store.len() - 1
+    };
+    let ia = measure(0.0, s);
+    let ib = measure(1.0, s);
+    let mut min_clearance = Real::INFINITY;
+    for (i, t) in [(ia, 0.0), (ib, 1.0)] {
+        let c = s.store[i].min();
+        if c <= 0.0 {
+            return EdgeCheck::Collision { t, clearance: c };
+        }
+        min_clearance = min_clearance.min(c);
+    }
+    s.stack.push((0.0, 1.0, ia, ib));
+    while let Some((t0, t1, i0, i1)) = s.stack.pop() {
+        let w = t1 - t0;
+        let (c0, c1) = (&s.store[i0], &s.store[i1]);
+        let capsules_ok = c0.capsule.iter().zip(&c1.capsule).zip(&capsule_m).all(|((a, b), m)| a + b > w * m);
+        let pairs_ok = c0.pair.iter().zip(&c1.pair).zip(&pair_m).all(|((a, b), m)| a + b > w * m);
+        if capsules_ok && pairs_ok {
+            continue;
+        }
+        let tm = 0.5 * (t0 + t1);
+        if w < MIN_STEP || s.store.len() >= MAX_SAMPLES {
+            return EdgeCheck::Uncertified { t: tm };
+        }
+        let im = measure(tm, s);
+        let c = s.store[im].min();
+        if c <= 0.0 {
+            return EdgeCheck::Collision { t: tm, clearance: c };
+        }
+        min_clearance = min_clearance.min(c);
+        s.stack.push((tm, t1, im, i1));
+        s.stack.push((t0, tm, i0, im));
+    }
+    EdgeCheck::Free { min_clearance, samples: s.store.len() }
+}
+
+/// Certifies the joint polyline `path` edge by edge; the first failing edge's index and result,
+/// or the smallest sampled clearance over the whole path (mm).
+pub fn certify_path(model: &CollisionModel, bound: &MotionBound, path: &[Vec<Real>]) -> Result<Real, (usize, EdgeCheck)> {
+    let mut scratch = Scratch::default();
+    let mut min = Real::INFINITY;
+    for (i, w) in path.windows(2).enumerate() {
+        match certify_edge(model, bound, &w[0], &w[1], &mut scratch) {
+            EdgeCheck::Free { min_clearance, .. } => min = min.min(min_clearance),
+            other => return Err((i, other)),
+        }
+    }
+    Ok(min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Sphere;
+
+    #[test]
+    fn paper_arm_bounds_are_chain_lengths() {
+        let bound = MotionBound::new(&ArmSpec::paper());
+        // Joint 1 about the base axis: everything after it, 264 + 236 + 106 + 114 + 68 = 788 mm
+        // plus the zero-length pieces (the first moved segment is the a1 = 0 one).
+        let mut dq = [0.0; 6];
+        dq[0] = 1.0;
+        assert!((bound.tool_movement(&dq) - 788.0).abs() < 1e-12);
+        // The base column (segment 0) never moves.
+        assert_eq!(bound.segment_movement(0, &[1.0; 6]), 0.0);
+        // Joint 6 only turns the zero-length tool offset: the flange point does not move.
+        let mut dq6 = [0.0; 6];
+        dq6[5] = 1.0;
+        assert_eq!(bound.tool_movement(&dq6), 0.0);
+    }
+
+    #[test]
+    fn certificate_agrees_with_dense_sampling() {
+        let arm = ArmSpec::paper();
+        let sphere = Sphere { center: [300.0, 200.0, 300.0], radius: 80.0 };
+        let model = CollisionModel::new(&arm, &[sphere], 0.0);
+        let bound = MotionBound::new(&arm);
+        let qa = vec![0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
+        let mut scratch = Scratch::default();
+        for k in 0..24 {
+            let mut qb = qa.clone();
+            qb[0] = -1.5 + 0.25 * k as Real;
+            let check = certify_edge(&model, &bound, &qa, &qb, &mut scratch);
+            let dense_min = (0..=2000)
+                .map(|i| {
+                    let t = i as Real / 2000.0;
+                    let q: Vec<Real> = qa.iter().zip(&qb).map(|(a, b)| a + t * (b - a)).collect();
+                    model.closest_contact(&q).map_or(Real::INFINITY, |c| c.distance())
+                })
+                .fold(Real::INFINITY, Real::min);
+            if check.is_free() {
+                assert!(dense_min > 0.0, "certified free but dense sampling found {dense_min} (k={k})");
+            }
+            if dense_min < -1.0 {
+                assert!(!check.is_free(), "dense sampling found {dense_min} but certified (k={k})");
+            }
+        }
+    }
+}

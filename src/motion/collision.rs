@@ -1,0 +1,290 @@
+//! The whole-arm collision model: link capsules against spheres (plus clearance) and against
+//! each other. Two capsules per link, along the D-H `d` and `a` offsets, as
+//! [`crate::kinematics::link_polyline`] lays them out; zero-length segments are no capsule.
+//! The capsule–ball distance is parry3d's segment projection of the sphere centre.
+
+use parry3d_f64::math::Vector;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::query::details::distance_segment_segment;
+use parry3d_f64::shape::Segment;
+
+use crate::geometry::Sphere;
+use crate::kinematics::{ArmSpec, DhConvention};
+use crate::math::Real;
+
+/// Segments shorter than this (mm) are no capsule.
+const MIN_CAPSULE_LENGTH: Real = 1e-9;
+
+/// One link capsule: the polyline segment `[segment, segment + 1]` of `link_polyline`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapsuleSpec {
+    /// Index of the segment in the link polyline (its first point); the "link" in errors.
+    pub segment: usize,
+    /// Length of the axis (mm); the same in every configuration.
+    pub length: Real,
+}
+
+/// The closest contact of one configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Contact {
+    /// A link capsule against a sphere.
+    Sphere {
+        /// Polyline segment index of the capsule.
+        link: usize,
+        /// Index of the sphere in the request's obstacles.
+        sphere: usize,
+        /// Signed distance from the capsule surface to the sphere surface, less the clearance (mm).
+        distance: Real,
+    },
+    /// Two non-adjacent link capsules.
+    SelfCollision {
+        /// Polyline segment index of the first capsule.
+        link: usize,
+        /// Polyline segment index of the second capsule.
+        other: usize,
+        /// Distance between the capsule surfaces (mm, negative inside).
+        distance: Real,
+    },
+}
+
+impl Contact {
+    /// The signed distance (mm); negative means penetration.
+    pub fn distance(&self) -> Real {
+        match *self {
+            Contact::Sphere { distance, .. } | Contact::SelfCollision { distance, .. } => distance,
+        }
+    }
+}
+
+/// Precomputed D-H row: cached trig of the twist.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    a: Real,
+    d: Real,
+    sa: Real,
+    ca: Real,
+    offset: Real,
+}
+
+/// The arm's capsules and the scene's spheres, ready for fast distance queries.
+#[derive(Debug, Clone)]
+pub struct CollisionModel {
+    rows: Vec<Row>,
+    convention: DhConvention,
+    tool: Vector,
+    capsules: Vec<CapsuleSpec>,
+    self_pairs: Vec<(usize, usize)>,
+    centers: Vec<Vector>,
+    reach: Vec<Real>,
+    link_radius: Real,
+}
+
+/// Per-configuration clearances: per capsule (min over spheres) and per self-collision pair (mm).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Clearances {
+    /// Per capsule: smallest signed distance to any sphere surface, less the clearance (mm).
+    pub capsule: Vec<Real>,
+    /// Per self-collision pair (same order as [`CollisionModel::self_pairs`]): surface distance (mm).
+    pub pair: Vec<Real>,
+}
+
+impl Clearances {
+    /// Smallest value over capsules and pairs (mm); `+inf` when there is nothing to hit.
+    pub fn min(&self) -> Real {
+        self.capsule.iter().chain(&self.pair).copied().fold(Real::INFINITY, Real::min)
+    }
+}
+
+impl CollisionModel {
+    /// Builds the model for `arm` among `spheres`, keeping `clearance` (mm) from every sphere.
+    /// Non-adjacent capsule pairs are checked for self-collision unless the capsules between
+    /// them are together no longer than two radii (then they touch around the joint anyway).
+    pub fn new(arm: &ArmSpec, spheres: &[Sphere], clearance: Real) -> Self {
+        let rows: Vec<Row> = arm
+            .dh
+            .iter()
+            .map(|r| {
+                let (sa, ca) = r.alpha.sin_cos();
+                Row { a: r.a, d: r.d, sa, ca, offset: r.theta_offset }
+            })
+            .collect();
+        let tool = arm.tool.map_or(Vector::ZERO, |t| Vector::from_array(t.position));
+        let mut lengths = Vec::with_capacity(2 * rows.len() + 1);
+        for r in &rows {
+            match arm.convention {
+                DhConvention::Standard => lengths.extend([r.d.abs(), r.a.abs()]),
+                DhConvention::Modified => lengths.extend([r.a.abs(), r.d.abs()]),
+            }
+        }
+        lengths.push(tool.length());
+        let capsules: Vec<CapsuleSpec> = lengths
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| **l > MIN_CAPSULE_LENGTH)
+            .map(|(segment, &length)| CapsuleSpec { segment, length })
+            .collect();
+        let mut self_pairs = Vec::new();
+        for i in 0..capsules.len() {
+            for j in i + 2..capsules.len() {
+                let between: Real = capsules[i + 1..j].iter().map(|c| c.length).sum();
+                if between > 2.0 * arm.link_radius {
+                    self_pairs.push((i, j));
+                }
+            }
+        }
+        Self {
+            rows,
+            convention: arm.convention,
+            tool,
+            capsules,
+            self_pairs,
+            centers: spheres.iter().map(|s| Vector::from_array(s.center)).collect(),
+            reach: spheres.iter().map(|s| s.radius + arm.link_radius + clearance).collect(),
+            link_radius: arm.link_radius,
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// The capsules, in chain order.
+    pub fn capsules(&self) -> &[CapsuleSpec] {
+        &self.capsules
+    }
+
+    /// The checked self-collision pairs, as indices into [`Self::capsules`].
+    pub fn self_pairs(&self) -> &[(usize, usize)] {
+        &self.self_pairs
+    }
+
+    /// The link polyline for `q` (rad) into `pts` (`2n + 2` points, mm): the same points as
+    /// [`crate::kinematics::link_polyline`], without allocating.
+    pub fn polyline_into(&self, q: &[Real], pts: &mut Vec<Vector>) {
+        pts.clear();
+        let (mut x, mut y, mut z) = (Vector::X, Vector::Y, Vector::Z);
+        let mut o = Vector::ZERO;
+        pts.push(o);
+        for (r, &qi) in self.rows.iter().zip(q) {
+            let (st, ct) = (qi + r.offset).sin_cos();
+            // Columns of the joint's rotation and its translation, in the previous frame.
+            let (cx, cy, cz, t) = match self.convention {
+                DhConvention::Standard => {
+                    pts.push(o + z * r.d);
+                    (
+                        [ct, st, 0.0],
+                        [-st * r.ca, ct * r.ca, r.sa],
+                        [st * r.sa, -ct * r.sa, r.ca],
+                        [r.a * ct, r.a * st, r.d],
+                    )
+                }
+                DhConvention::Modified => {
+                    pts.push(o + x * r.a);
+                    (
+                        [ct, st * r.ca, st * r.sa],
+                        [-st, ct * r.ca, ct * r.sa],
+                        [0.0, -r.sa, r.ca],
+                        [r.a, -r.sa * r.d, r.ca * r.d],
+                    )
+                }
+            };
+            let map = |c: [Real; 3]| x * c[0] + y * c[1] + z * c[2];
+            o += map(t);
+            (x, y, z) = (map(cx), map(cy), map(cz));
+            pts.push(o);
+        }
+        pts.push(o + x * self.tool.x + y * self.tool.y + z * self.tool.z);
+    }
+
+    /// Clearances of configuration `q` (rad) into `out`, using `pts` as scratch.
+    pub fn clearances_into(&self, q: &[Real], pts: &mut Vec<Vector>, out: &mut Clearances) {
+        self.polyline_into(q, pts);
+        out.capsule.clear();
+        for c in &self.capsules {
+            let seg = Segment::new(pts[c.segment], pts[c.segment + 1]);
+            let mut best = Real::INFINITY;
+            for (center, reach) in self.centers.iter().zip(&self.reach) {
+                let proj = seg.project_local_point(*center, true).point;
+                best = best.min(proj.distance(*center) - reach);
+            }
+            out.capsule.push(best);
+        }
+        out.pair.clear();
+        for &(i, j) in &self.self_pairs {
+            let (a, b) = (self.capsules[i].segment, self.capsules[j].segment);
+            let sa = Segment::new(pts[a], pts[a + 1]);
+            let sb = Segment::new(pts[b], pts[b + 1]);
+            let d = distance_segment_segment(&Default::default(), &sa, &sb);
+            out.pair.push(d - 2.0 * self.link_radius);
+        }
+    }
+
+    /// The closest contact of configuration `q` (rad), or `None` when there is nothing to hit.
+    pub fn closest_contact(&self, q: &[Real]) -> Option<Contact> {
+        let mut pts = Vec::with_capacity(2 * self.dof() + 2);
+        self.polyline_into(q, &mut pts);
+        let mut best: Option<Contact> = None;
+        let mut keep = |c: Contact| {
+            if best.is_none_or(|b| c.distance() < b.distance()) {
+                best = Some(c);
+            }
+        };
+        for c in &self.capsules {
+            let seg = Segment::new(pts[c.segment], pts[c.segment + 1]);
+            for (sphere, (center, reach)) in self.centers.iter().zip(&self.reach).enumerate() {
+                let distance = seg.project_local_point(*center, true).point.distance(*center) - reach;
+                keep(Contact::Sphere { link: c.segment, sphere, distance });
+            }
+        }
+        let mut scratch = Clearances::default();
+        self.clearances_into(q, &mut pts, &mut scratch);
+        for (&(i, j), &distance) in self.self_pairs.iter().zip(&scratch.pair) {
+            keep(Contact::SelfCollision { link: self.capsules[i].segment, other: self.capsules[j].segment, distance });
+        }
+        best
+    }
+
+    /// The tool point for `q` (rad), in mm, without allocating beyond `pts`.
+    pub fn tool_point(&self, q: &[Real], pts: &mut Vec<Vector>) -> Vector {
+        self.polyline_into(q, pts);
+        pts[pts.len() - 1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::link_polyline;
+
+    #[test]
+    fn polyline_matches_kinematics() {
+        let mut arm = ArmSpec::paper();
+        arm.tool = Some(crate::kinematics::ToolTransform { position: [10.0, -20.0, 50.0], quaternion: [0.0, 0.0, 0.0, 1.0] });
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            arm.convention = convention;
+            let model = CollisionModel::new(&arm, &[], 0.0);
+            let q = [0.3, -1.2, 0.5, 2.1, -0.7, 0.9];
+            let mut pts = Vec::new();
+            model.polyline_into(&q, &mut pts);
+            let want = link_polyline(&arm, &q);
+            assert_eq!(pts.len(), want.len());
+            for (p, w) in pts.iter().zip(&want) {
+                assert!((p.x - w.x).abs() + (p.y - w.y).abs() + (p.z - w.z).abs() < 1e-9, "{p:?} vs {w:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn paper_arm_has_six_capsules_and_a_sphere_on_the_base_collides() {
+        let arm = ArmSpec::paper();
+        // A 50 mm sphere centred 100 mm from the base column at height 72 mm: 100 - 30 - 50 = 20 mm.
+        let model = CollisionModel::new(&arm, &[Sphere { center: [100.0, 0.0, 72.0], radius: 50.0 }], 5.0);
+        assert_eq!(model.capsules().iter().map(|c| c.segment).collect::<Vec<_>>(), vec![0, 3, 5, 6, 8, 10]);
+        let Some(Contact::Sphere { link, sphere, distance }) = model.closest_contact(&[0.0; 6]) else {
+            panic!("expected a sphere contact");
+        };
+        assert_eq!((link, sphere), (0, 0));
+        assert!((distance - 15.0).abs() < 1e-9, "{distance}");
+    }
+}

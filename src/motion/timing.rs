@@ -1,0 +1,199 @@
+//! Time parameterisation of a joint polyline under per-joint velocity and acceleration limits.
+//!
+//! **Method.** Each straight joint motion `q_a → q_b` is timed as one synchronised
+//! trapezoid in its own path parameter `s ∈ [0, 1]`, `q = q_a + s Δq`: the speed limit is
+//! `ṡ ≤ V = min_j v_j / |Δq_j|` and the acceleration limit `|s̈| ≤ A = min_j a_j / |Δq_j|`,
+//! with `v_j = max_velocity_j · velocity_scaling`, `a_j = max_acceleration_j ·
+//! acceleration_scaling`. Accelerate at `A`, cruise at `V` (when it is reached), decelerate at
+//! `A`, coming to rest at every waypoint. Velocity is continuous (zero at the waypoints),
+//! acceleration is piecewise constant and bounded, and the motion stays exactly on the
+//! certified polyline.
+//!
+//! **Why it is near time-optimal.** Any timing that follows a polyline exactly must stop at
+//! each corner (its tangent jumps there, so a non-zero speed would need an infinite
+//! acceleration), and between corners the bang-coast-bang profile is the minimum-time rest-to-
+//! rest motion under these bounds. So this is the time-optimal timing *of the given path*,
+//! what TOPP-RA or TOTG with zero blend radius return. Those methods go faster only by
+//! leaving the path through blends; after shortcutting, arm-mode paths have few corners.
+
+use crate::math::Real;
+use crate::motion::{Trajectory, TrajectoryPoint};
+
+/// One timed straight joint motion.
+#[derive(Debug, Clone, PartialEq)]
+struct Piece {
+    start: Vec<Real>,
+    delta: Vec<Real>,
+    t0: Real,
+    /// Acceleration phase length (s).
+    ta: Real,
+    /// Cruise phase length (s).
+    tc: Real,
+    /// Path acceleration `A` (1/s²).
+    acc: Real,
+}
+
+impl Piece {
+    fn duration(&self) -> Real {
+        2.0 * self.ta + self.tc
+    }
+
+    /// `(s, ṡ, s̈)` at local time `t` (s), the acceleration of the phase starting at `t`.
+    fn profile(&self, t: Real) -> (Real, Real, Real) {
+        let (a, ta, tc) = (self.acc, self.ta, self.tc);
+        let v = a * ta;
+        if t < ta {
+            (0.5 * a * t * t, a * t, a)
+        } else if t < ta + tc {
+            (0.5 * a * ta * ta + v * (t - ta), v, 0.0)
+        } else {
+            let r = (self.duration() - t).max(0.0);
+            (1.0 - 0.5 * a * r * r, a * r, if r > 0.0 { -a } else { 0.0 })
+        }
+    }
+}
+
+/// A time-parameterised joint polyline, evaluated analytically.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedPath {
+    pieces: Vec<Piece>,
+    end: Vec<Real>,
+    duration: Real,
+}
+
+/// Why a path cannot be timed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TimingError {
+    /// A limit vector has the wrong length or a non-positive entry.
+    #[error("joint {joint}: velocity limit {velocity} rad/s and acceleration limit {acceleration} rad/s² must be positive")]
+    BadLimit {
+        /// Joint index.
+        joint: usize,
+        /// Its velocity limit after scaling (rad/s).
+        velocity: Real,
+        /// Its acceleration limit after scaling (rad/s²).
+        acceleration: Real,
+    },
+    /// The path has no point.
+    #[error("the path is empty")]
+    Empty,
+}
+
+/// Times `path` (rad, start and goal included) under `max_velocity`·`velocity_scaling` and
+/// `max_acceleration`·`acceleration_scaling` (rad/s, rad/s²), rest to rest at each waypoint.
+pub fn time_path(
+    path: &[Vec<Real>],
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+) -> Result<TimedPath, TimingError> {
+    let end = path.last().ok_or(TimingError::Empty)?.clone();
+    let vmax: Vec<Real> = max_velocity.iter().map(|v| v * velocity_scaling).collect();
+    let amax: Vec<Real> = max_acceleration.iter().map(|a| a * acceleration_scaling).collect();
+    for (joint, (&velocity, &acceleration)) in vmax.iter().zip(&amax).enumerate() {
+        if !(velocity > 0.0 && acceleration > 0.0 && velocity.is_finite() && acceleration.is_finite()) {
+            return Err(TimingError::BadLimit { joint, velocity, acceleration });
+        }
+    }
+    let mut pieces = Vec::with_capacity(path.len().saturating_sub(1));
+    let mut t0 = 0.0;
+    for w in path.windows(2) {
+        let delta: Vec<Real> = w[0].iter().zip(&w[1]).map(|(a, b)| b - a).collect();
+        // Path-parameter limits: the tightest joint decides.
+        let speed = vmax.iter().zip(&delta).map(|(v, d)| v / d.abs()).fold(Real::INFINITY, Real::min);
+        let acc = amax.iter().zip(&delta).map(|(a, d)| a / d.abs()).fold(Real::INFINITY, Real::min);
+        if !speed.is_finite() || !acc.is_finite() {
+            continue; // a zero-length motion takes no time
+        }
+        let (ta, tc) = if speed * speed / acc >= 1.0 { ((1.0 / acc).sqrt(), 0.0) } else { (speed / acc, 1.0 / speed - speed / acc) };
+        let piece = Piece { start: w[0].clone(), delta, t0, ta, tc, acc };
+        t0 += piece.duration();
+        pieces.push(piece);
+    }
+    Ok(TimedPath { pieces, end, duration: t0 })
+}
+
+impl TimedPath {
+    /// Total duration (s).
+    pub fn duration(&self) -> Real {
+        self.duration
+    }
+
+    /// Positions (rad), velocities (rad/s) and accelerations (rad/s²) at time `t` (s).
+    pub fn sample(&self, t: Real) -> TrajectoryPoint {
+        let idx = self.pieces.partition_point(|p| p.t0 + p.duration() <= t);
+        let Some(p) = self.pieces.get(idx) else {
+            let zeros = vec![0.0; self.end.len()];
+            return TrajectoryPoint {
+                time_from_start: t,
+                positions: self.end.clone(),
+                velocities: zeros.clone(),
+                accelerations: zeros,
+            };
+        };
+        let (s, ds, dds) = p.profile(t - p.t0);
+        TrajectoryPoint {
+            time_from_start: t,
+            positions: p.start.iter().zip(&p.delta).map(|(a, d)| a + s * d).collect(),
+            velocities: p.delta.iter().map(|d| ds * d).collect(),
+            accelerations: p.delta.iter().map(|d| dds * d).collect(),
+        }
+    }
+
+    /// Samples every `dt` seconds plus the final instant, at most `max_points` samples (`dt`
+    /// grows to fit, and the period used is returned). The last sample is the goal exactly.
+    pub fn sampled(&self, joint_names: Vec<String>, dt: Real, max_points: usize) -> (Trajectory, Real) {
+        let max_points = max_points.max(2);
+        let mut dt = dt;
+        if (self.duration / dt).ceil() as usize + 1 > max_points {
+            dt = self.duration / (max_points - 1) as Real;
+        }
+        let steps = (self.duration / dt).floor() as usize;
+        let mut points: Vec<TrajectoryPoint> = (0..=steps).map(|k| self.sample(k as Real * dt)).collect();
+        // The final instant gets its own sample unless the grid already lands on it.
+        if points.len() < 2 || points.last().is_some_and(|p| p.time_from_start < self.duration - 1e-6 * dt) {
+            points.push(self.sample(self.duration));
+        }
+        if let Some(last) = points.last_mut() {
+            last.time_from_start = self.duration;
+            last.positions.clone_from(&self.end);
+            last.velocities.iter_mut().for_each(|v| *v = 0.0);
+            last.accelerations.iter_mut().for_each(|a| *a = 0.0);
+        }
+        let trajectory = Trajectory { joint_names, points, duration: self.duration, min_clearance: Real::INFINITY };
+        (trajectory, dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn single_joint_triangle_and_trapezoid_match_hand_values() {
+        // 1 rad at 3 rad/s, 10 rad/s²: v²/a = 0.9 < 1 → trapezoid, T = 1/3 + 3/10 = 0.6333 s.
+        let t = time_path(&[vec![0.0], vec![1.0]], &[3.0], &[10.0], 1.0, 1.0).expect("timed");
+        assert!((t.duration() - (1.0 / 3.0 + 0.3)).abs() < 1e-12);
+        // 0.4 rad: v²/a = 0.9 / 0.4 > 1 → triangle, T = 2·sqrt(0.4 / 10) = 0.4 s.
+        let t = time_path(&[vec![0.0], vec![0.4]], &[3.0], &[10.0], 1.0, 1.0).expect("timed");
+        assert!((t.duration() - 0.4).abs() < 1e-12);
+        // Halving the velocity scaling: 1 rad at 1.5 rad/s → T = 1/1.5 + 0.15.
+        let t = time_path(&[vec![0.0], vec![1.0]], &[3.0], &[10.0], 0.5, 1.0).expect("timed");
+        assert!((t.duration() - (1.0 / 1.5 + 0.15)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn samples_start_and_end_at_rest_and_hit_the_goal() {
+        let path = vec![vec![0.0, 0.0], vec![1.0, -0.5], vec![0.2, 0.3]];
+        let t = time_path(&path, &[3.0, 2.0], &[10.0, 5.0], 1.0, 1.0).expect("timed");
+        let (traj, dt) = t.sampled(vec!["a".into(), "b".into()], 0.01, 100_000);
+        assert_eq!(dt, 0.01);
+        let first = &traj.points[0];
+        let last = traj.points.last().expect("points");
+        assert_eq!(first.positions, path[0]);
+        assert_eq!(last.positions, path[2]);
+        assert!(first.velocities.iter().chain(&last.velocities).all(|v| *v == 0.0));
+        assert_eq!(last.time_from_start, t.duration());
+    }
+}

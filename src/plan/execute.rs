@@ -1,0 +1,135 @@
+//! The planning pipeline's entry point: validate → build the problem → run the optimiser →
+//! refine → report both paths → (motion) follow the path with the arm.
+
+use std::time::{Duration, Instant};
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+
+use super::validate::{Validated, validate};
+use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult, Warning};
+use crate::geometry::segment_sphere::P3;
+use crate::math::Real;
+use crate::planning::{Budget, PointProblem, RunControl, StopReason, registry};
+
+/// Plans `request`: point mode (the paper's problem) here; arm mode through [`plan_arm_mode`].
+/// Checks `control`'s cancellation flag and reports each optimiser iteration to its observer.
+/// `deadline_ms` past → [`PlanError::TimedOut`]; flag raised → [`PlanError::Cancelled`].
+pub fn execute(request: &PlanRequest, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    let started = Instant::now();
+    let valid = validate(request)?;
+    let deadline = request.deadline_ms.map(|ms| started + Duration::from_millis(ms));
+    match valid.mode {
+        Mode::Point => plan_point_mode(request, &valid, control, started, deadline),
+        Mode::Arm => plan_arm_mode(request, &valid, control, started, deadline),
+    }
+}
+
+/// Arm mode: the motion engineer's hook (joint-space planning of every link capsule).
+fn plan_arm_mode(
+    _request: &PlanRequest,
+    _valid: &Validated,
+    _control: &mut RunControl<'_>,
+    _started: Instant,
+    _deadline: Option<Instant>,
+) -> Result<PlanResult, PlanError> {
+    Err(PlanError::invalid("mode", "arm mode is not available yet"))
+}
+
+/// The point problem of a validated request.
+pub fn point_problem(request: &PlanRequest, valid: &Validated) -> PointProblem {
+    let problem =
+        PointProblem::new(valid.start_point, valid.goal_point, valid.obstacles.clone(), request.clearance, request.waypoints);
+    match valid.bounds {
+        Some(b) => problem.with_bounds(b.min, b.max),
+        None => problem,
+    }
+}
+
+/// The report of path `points` against `problem`'s spheres and clearance.
+pub fn path_report(problem: &PointProblem, points: &[P3]) -> PathReport {
+    let inner: Vec<Real> = points[1..points.len() - 1].iter().flatten().copied().collect();
+    let p = problem.with_waypoints(points.len() - 2);
+    let min_clearance = p.min_clearance(&inner);
+    PathReport {
+        points: points.to_vec(),
+        length: p.length(&inner),
+        // No spheres: nothing to hit; JSON has no infinity, so report the largest finite number.
+        min_clearance: if min_clearance.is_finite() { min_clearance } else { Real::MAX },
+        collision_free: p.collision_free(&inner),
+        joints: None,
+    }
+}
+
+fn stop_error(stop: StopReason, request: &PlanRequest) -> Result<(), PlanError> {
+    match stop {
+        StopReason::Cancelled => Err(PlanError::Cancelled),
+        StopReason::Deadline => Err(PlanError::TimedOut { deadline_ms: request.deadline_ms.unwrap_or(0) }),
+        StopReason::Completed | StopReason::EvaluationBudget => Ok(()),
+    }
+}
+
+fn plan_point_mode(
+    request: &PlanRequest,
+    valid: &Validated,
+    control: &mut RunControl<'_>,
+    started: Instant,
+    deadline: Option<Instant>,
+) -> Result<PlanResult, PlanError> {
+    let problem = point_problem(request, valid);
+    let optimizer = registry::optimizer(request.algorithm)?;
+    let budget = Budget {
+        population: request.population,
+        iterations: request.iterations,
+        max_evaluations: Some(request.population as u64 * (request.iterations as u64 + 1)),
+        deadline,
+    };
+    let mut rng = StdRng::seed_from_u64(request.seed);
+    let outcome = optimizer.run(&problem, &budget, &mut rng, control);
+    stop_error(outcome.stop, request)?;
+    let optimizer_points = problem.points(&outcome.best);
+    let optimizer_path = path_report(&problem, &optimizer_points);
+    let path = optimizer_path.clone();
+    if !path.collision_free {
+        return Err(PlanError::PlanningFailed {
+            message: format!(
+                "the best path found comes {:.3} mm too close to a sphere",
+                -path.min_clearance
+            ),
+            details: serde_json::json!({
+                "min_clearance_mm": path.min_clearance,
+                "length_mm": path.length,
+                "evaluations": outcome.evaluations,
+            }),
+        });
+    }
+    let mut result = PlanResult {
+        algorithm: request.algorithm,
+        seed: request.seed,
+        mode: Mode::Point,
+        fitness: problem.paper_fitness(&outcome.best),
+        optimizer_path,
+        path,
+        convergence: outcome.curve,
+        evaluations: outcome.evaluations,
+        elapsed_ms: 0.0,
+        trajectory: None,
+        tool_path: None,
+        warnings: Vec::new(),
+        obstacles: valid.obstacles.clone(),
+    };
+    attach_motion(request, valid, &mut result)?;
+    result.elapsed_ms = started.elapsed().as_secs_f64() * 1e3;
+    Ok(result)
+}
+
+/// Point mode's last stage, the motion engineer's hook: follow `result.path` with the arm and
+/// fill `trajectory`, `tool_path` and `path.joints`, or explain in `warnings` why not.
+fn attach_motion(_request: &PlanRequest, _valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
+    result.warnings.push(Warning {
+        code: "NO_TRAJECTORY".into(),
+        message: "following the path with the arm is not available yet".into(),
+        details: serde_json::Value::Null,
+    });
+    Ok(())
+}

@@ -1,0 +1,192 @@
+//! Request validation: resolves the scenario, fills the defaults and checks every field against
+//! [`crate::limits`], naming the field at fault (`obstacles[2].radius`, `start.position[1]`).
+
+use super::{Bounds, Endpoint, Mode, PlanError, PlanRequest};
+use crate::geometry::Sphere;
+use crate::kinematics::ArmSpec;
+use crate::kinematics::fk::tool_pose;
+use crate::limits::{
+    MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_OBSTACLES, MAX_POPULATION, MAX_WAYPOINTS,
+    MIN_DT,
+};
+use crate::math::Real;
+use crate::scenarios;
+
+/// Smallest population a plan may ask for (an optimiser needs a flock to compare).
+pub const MIN_POPULATION: usize = 2;
+
+/// A request after validation: everything resolved and checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Validated {
+    /// The mode to plan in.
+    pub mode: Mode,
+    /// The arm (the paper's when the request has none).
+    pub arm: ArmSpec,
+    /// The endpoints as given (after the scenario's defaults).
+    pub start: Endpoint,
+    /// See `start`.
+    pub goal: Endpoint,
+    /// Tool position of the start (mm): the position, or FK of the joints.
+    pub start_point: [Real; 3],
+    /// Tool position of the goal (mm).
+    pub goal_point: [Real; 3],
+    /// The spheres.
+    pub obstacles: Vec<Sphere>,
+    /// The search box, when the request sets one.
+    pub bounds: Option<Bounds>,
+}
+
+fn finite(field: &str, v: Real) -> Result<(), PlanError> {
+    if v.is_finite() && v.abs() <= MAX_COORDINATE_MM {
+        Ok(())
+    } else {
+        Err(PlanError::invalid(field, format!("must be a finite number within ±{MAX_COORDINATE_MM} mm, got {v}")))
+    }
+}
+
+fn finite_all(field: &str, values: &[Real]) -> Result<(), PlanError> {
+    values.iter().enumerate().try_for_each(|(k, &v)| finite(&format!("{field}[{k}]"), v))
+}
+
+fn count(field: &str, v: usize, min: usize, max: usize) -> Result<(), PlanError> {
+    if (min..=max).contains(&v) {
+        Ok(())
+    } else {
+        Err(PlanError::invalid(field, format!("must be between {min} and {max}, got {v}")))
+    }
+}
+
+fn fraction(field: &str, v: Real) -> Result<(), PlanError> {
+    if v.is_finite() && v > 0.0 && v <= 1.0 {
+        Ok(())
+    } else {
+        Err(PlanError::invalid(field, format!("must be in (0, 1], got {v}")))
+    }
+}
+
+/// Checks the optimiser's size fields against the limits.
+pub fn check_budget(request: &PlanRequest) -> Result<(), PlanError> {
+    count("waypoints", request.waypoints, 1, MAX_WAYPOINTS)?;
+    count("population", request.population, MIN_POPULATION, MAX_POPULATION)?;
+    count("iterations", request.iterations, 1, MAX_ITERATIONS)?;
+    let evaluations = request.population as u64 * request.iterations as u64;
+    if evaluations > MAX_EVALUATIONS {
+        return Err(PlanError::invalid(
+            "iterations",
+            format!("population × iterations = {evaluations} exceeds the budget cap of {MAX_EVALUATIONS} evaluations"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec) -> Result<[Real; 3], PlanError> {
+    if let Some(q) = &e.quaternion {
+        let norm = q.iter().map(|c| c * c).sum::<Real>().sqrt();
+        if !norm.is_finite() || norm < 1e-9 || q.iter().any(|c| !c.is_finite()) {
+            return Err(PlanError::invalid(format!("{field}.quaternion"), "must be a finite, non-zero [x, y, z, w]"));
+        }
+        if e.position.is_none() {
+            return Err(PlanError::invalid(format!("{field}.quaternion"), "goes with `position`"));
+        }
+    }
+    if let Some(b) = e.branch
+        && b > 7
+    {
+        return Err(PlanError::invalid(format!("{field}.branch"), format!("must be 0 to 7, got {b}")));
+    }
+    match (&e.position, &e.joints) {
+        (Some(_), Some(_)) => Err(PlanError::invalid(field, "give either `position` or `joints`, not both")),
+        (Some(p), None) => {
+            finite_all(&format!("{field}.position"), p)?;
+            Ok(*p)
+        }
+        (None, Some(q)) => {
+            arm.validate_joints(&format!("{field}.joints"), q)?;
+            let t = tool_pose(arm, q).translation.vector;
+            Ok([t.x, t.y, t.z])
+        }
+        (None, None) => Err(PlanError::invalid(field, "needs `position` or `joints`")),
+    }
+}
+
+fn check_obstacles(obstacles: &[Sphere]) -> Result<(), PlanError> {
+    if obstacles.len() > MAX_OBSTACLES {
+        return Err(PlanError::invalid(
+            "obstacles",
+            format!("at most {MAX_OBSTACLES} spheres, got {}", obstacles.len()),
+        ));
+    }
+    for (i, s) in obstacles.iter().enumerate() {
+        finite_all(&format!("obstacles[{i}].center"), &s.center)?;
+        let field = format!("obstacles[{i}].radius");
+        finite(&field, s.radius)?;
+        if s.radius <= 0.0 {
+            return Err(PlanError::invalid(field, format!("must be positive, got {}", s.radius)));
+        }
+    }
+    Ok(())
+}
+
+fn check_bounds(bounds: &Bounds) -> Result<(), PlanError> {
+    finite_all("bounds.min", &bounds.min)?;
+    finite_all("bounds.max", &bounds.max)?;
+    match (0..3).find(|&k| bounds.min[k] >= bounds.max[k]) {
+        Some(k) => Err(PlanError::invalid(
+            format!("bounds.min[{k}]"),
+            format!("must be below bounds.max[{k}] ({} ≥ {})", bounds.min[k], bounds.max[k]),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The first sphere (index, surface distance in mm) that point `p` is inside of, the
+/// clearance included.
+pub fn sphere_containing(p: &[Real; 3], obstacles: &[Sphere], clearance: Real) -> Option<(usize, Real)> {
+    obstacles.iter().enumerate().find_map(|(i, s)| {
+        let d = (0..3).map(|k| (p[k] - s.center[k]).powi(2)).sum::<Real>().sqrt() - s.radius;
+        (d < clearance).then_some((i, d))
+    })
+}
+
+/// Validates `request` and resolves its scenario, arm and endpoints.
+pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
+    let scenario = match &request.scenario {
+        Some(name) => Some(scenarios::find(name).ok_or_else(|| {
+            let known: Vec<&str> = scenarios::all().iter().map(|s| s.name.as_str()).collect();
+            PlanError::invalid("scenario", format!("unknown scenario `{name}`; known: {}", known.join(", ")))
+        })?),
+        None => None,
+    };
+    check_budget(request)?;
+    let arm = request.arm.clone().unwrap_or_default();
+    arm.validate("arm")?;
+    let mode = request.mode.or(scenario.map(|s| s.mode)).unwrap_or_default();
+    let pick = |given: &Option<Endpoint>, preset: Option<&Endpoint>| given.clone().or_else(|| preset.cloned());
+    let start = pick(&request.start, scenario.map(|s| &s.start))
+        .ok_or_else(|| PlanError::invalid("start", "is required (or give a `scenario`)"))?;
+    let goal = pick(&request.goal, scenario.map(|s| &s.goal))
+        .ok_or_else(|| PlanError::invalid("goal", "is required (or give a `scenario`)"))?;
+    let obstacles = request.obstacles.clone().or_else(|| scenario.map(|s| s.obstacles.clone())).unwrap_or_default();
+    check_obstacles(&obstacles)?;
+    let clearance = request.clearance;
+    if !clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&clearance) {
+        return Err(PlanError::invalid("clearance", format!("must be between 0 and {MAX_COORDINATE_MM} mm, got {clearance}")));
+    }
+    if let Some(b) = &request.bounds {
+        check_bounds(b)?;
+    }
+    fraction("velocity_scaling", request.velocity_scaling)?;
+    fraction("acceleration_scaling", request.acceleration_scaling)?;
+    if !request.dt.is_finite() || !(MIN_DT..=MAX_DT).contains(&request.dt) {
+        return Err(PlanError::invalid("dt", format!("must be between {MIN_DT} and {MAX_DT} s, got {}", request.dt)));
+    }
+    let start_point = check_endpoint("start", &start, &arm)?;
+    let goal_point = check_endpoint("goal", &goal, &arm)?;
+    if let Some((sphere, distance)) = sphere_containing(&start_point, &obstacles, clearance) {
+        return Err(PlanError::StartInCollision { sphere, link: None, distance });
+    }
+    if let Some((sphere, distance)) = sphere_containing(&goal_point, &obstacles, clearance) {
+        return Err(PlanError::GoalInCollision { sphere, link: None, distance });
+    }
+    Ok(Validated { mode, arm, start, goal, start_point, goal_point, obstacles, bounds: request.bounds })
+}

@@ -1,0 +1,247 @@
+//! The reference Golden Eagle Optimizer (Mohammadi-Balani et al. 2021), exactly as the authors'
+//! `GEO.m` v1.0 runs it (`notes/geo.md`): prey by random permutation of the flock memory, attack
+//! vector (eq. 14), cruise vector in the attack's normal hyperplane (eqs. 15-19), step (eq. 20)
+//! with one `r1`, `r2` per eagle, move from the current position and clamp (eq. 21), strict
+//! memory update, propensities from linspace (eq. 22, with `pc` falling as the code has it).
+
+use std::time::Instant;
+
+use rand::RngExt;
+use rand::rngs::StdRng;
+
+use super::{Budget, Objective, Optimizer, Outcome, Progress, RunControl, StopReason};
+use crate::math::Real;
+
+/// Attack propensity at the first iteration.
+pub const ATTACK_START: Real = 0.5;
+/// Attack propensity at the last iteration.
+pub const ATTACK_END: Real = 2.0;
+/// Cruise propensity at the first iteration.
+pub const CRUISE_START: Real = 1.0;
+/// Cruise propensity at the last iteration.
+pub const CRUISE_END: Real = 0.5;
+/// The fixed cruise component `k` is drawn among attack components with `|A_k|` at least this
+/// fraction of `max_j |A_j|` (the reference picks any non-zero one; a tiny `A_k` would make
+/// `C_k` huge and line the cruise up with axis k).
+pub const CRUISE_TOLERANCE: Real = 1e-6;
+
+/// Attack and cruise propensities `(pa, pc)` at iteration `t` (1-based) of `iterations`:
+/// `linspace(0.5, 2, T)[t]` and `linspace(1, 0.5, T)[t]`, eq. (22). With `T = 1` MATLAB's
+/// `linspace` gives the end values.
+pub fn propensities(t: usize, iterations: usize) -> (Real, Real) {
+    let s = if iterations > 1 { (t - 1) as Real / (iterations - 1) as Real } else { 1.0 };
+    (ATTACK_START + s * (ATTACK_END - ATTACK_START), CRUISE_START + s * (CRUISE_END - CRUISE_START))
+}
+
+/// Writes a random cruise direction into `c`: components uniform in `[-1, 1]`, then component k
+/// (drawn among the attack's components above [`CRUISE_TOLERANCE`]) set so that `A · C = 0`,
+/// eq. (18)-(19). Returns false, with `c` zero, when no free component exists (n = 1 or A = 0).
+pub fn cruise_vector(attack: &[Real], rng: &mut StdRng, c: &mut [Real]) -> bool {
+    let n = attack.len();
+    for v in c.iter_mut() {
+        *v = rng.random_range(-1.0..=1.0);
+    }
+    let largest = attack.iter().fold(0.0, |m: Real, a| m.max(a.abs()));
+    let eligible = attack.iter().filter(|a| a.abs() >= CRUISE_TOLERANCE * largest && **a != 0.0).count();
+    if n < 2 || eligible == 0 {
+        c.fill(0.0);
+        return false;
+    }
+    let pick = rng.random_range(0..eligible);
+    let k = (0..n).filter(|&j| attack[j].abs() >= CRUISE_TOLERANCE * largest && attack[j] != 0.0).nth(pick);
+    let Some(k) = k else { return false };
+    let rest: Real = (0..n).filter(|&j| j != k).map(|j| attack[j] * c[j]).sum();
+    c[k] = -rest / attack[k];
+    true
+}
+
+/// The step of eq. (20) as the code computes it, written into `dx`:
+/// `dx = r1 · pa · A + r2 · pc · |A| · C / |C|` (no cruise term when `C = 0`).
+pub fn step(attack: &[Real], cruise: &[Real], r1: Real, r2: Real, pa: Real, pc: Real, dx: &mut [Real]) {
+    let a_norm = attack.iter().map(|v| v * v).sum::<Real>().sqrt();
+    let c_norm = cruise.iter().map(|v| v * v).sum::<Real>().sqrt();
+    let cruise_scale = if c_norm > 0.0 { r2 * pc * a_norm / c_norm } else { 0.0 };
+    for ((d, a), c) in dx.iter_mut().zip(attack).zip(cruise) {
+        *d = r1 * pa * a + cruise_scale * c;
+    }
+}
+
+/// The objective at `x`, NaN counted as +∞.
+pub(crate) fn evaluate(objective: &dyn Objective, x: &[Real]) -> Real {
+    let v = objective.value(x);
+    if v.is_nan() { Real::INFINITY } else { v }
+}
+
+/// The flock: current positions, memories and their fitness, stored row by row.
+pub(crate) struct Flock {
+    pub dim: usize,
+    pub size: usize,
+    pub x: Vec<Real>,
+    pub mem: Vec<Real>,
+    pub f_mem: Vec<Real>,
+    attack: Vec<Real>,
+    cruise: Vec<Real>,
+    dx: Vec<Real>,
+}
+
+impl Flock {
+    /// `size` eagles uniform in the box, memories equal to them, evaluated (`size` evaluations).
+    pub fn new(objective: &dyn Objective, size: usize, rng: &mut StdRng) -> Self {
+        let (lb, ub, dim) = (objective.lower(), objective.upper(), objective.dim());
+        let x: Vec<Real> = (0..size * dim).map(|j| uniform(rng, lb[j % dim], ub[j % dim])).collect();
+        let f_mem = (0..size).map(|i| evaluate(objective, &x[i * dim..(i + 1) * dim])).collect();
+        Self { dim, size, mem: x.clone(), x, f_mem, attack: vec![0.0; dim], cruise: vec![0.0; dim], dx: vec![0.0; dim] }
+    }
+
+    /// Index of the best memory (first among equals).
+    pub fn best(&self) -> usize {
+        (0..self.size).fold(0, |b, i| if self.f_mem[i] < self.f_mem[b] { i } else { b })
+    }
+
+    /// Eagle `i`'s position.
+    pub fn position(&self, i: usize) -> &[Real] {
+        &self.x[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// Eagle `i`'s memory.
+    pub fn memory(&self, i: usize) -> &[Real] {
+        &self.mem[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// Moves eagle `i` towards memory `prey` (attack, cruise, step, move, clamp); it stays put
+    /// when the attack vector is zero. Draws `dim` + 1 + 2 numbers from `rng` otherwise.
+    pub fn hunt(&mut self, i: usize, prey: usize, pa: Real, pc: Real, rng: &mut StdRng, lb: &[Real], ub: &[Real]) {
+        let d = self.dim;
+        for j in 0..d {
+            self.attack[j] = self.mem[prey * d + j] - self.x[i * d + j];
+        }
+        if self.attack.iter().all(|a| *a == 0.0) {
+            return;
+        }
+        cruise_vector(&self.attack, rng, &mut self.cruise);
+        let (r1, r2): (Real, Real) = (rng.random(), rng.random());
+        step(&self.attack, &self.cruise, r1, r2, pa, pc, &mut self.dx);
+        for j in 0..d {
+            self.x[i * d + j] = (self.x[i * d + j] + self.dx[j]).clamp(lb[j], ub[j]);
+        }
+    }
+
+    /// Places eagle `i` at `p` (already inside the box).
+    pub fn place(&mut self, i: usize, p: &[Real]) {
+        self.x[i * self.dim..(i + 1) * self.dim].copy_from_slice(p);
+    }
+
+    /// The strict memory rule: memory takes eagle `i`'s position only if `f < f_mem[i]`.
+    pub fn remember(&mut self, i: usize, f: Real) -> bool {
+        if f < self.f_mem[i] {
+            let d = self.dim;
+            let (mem, x) = (&mut self.mem, &self.x);
+            mem[i * d..(i + 1) * d].copy_from_slice(&x[i * d..(i + 1) * d]);
+            self.f_mem[i] = f;
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// A uniform draw in `[low, high]`.
+pub(crate) fn uniform(rng: &mut StdRng, low: Real, high: Real) -> Real {
+    low + (high - low) * rng.random::<Real>()
+}
+
+/// A random permutation of `0..n` (Fisher–Yates), written into `perm`.
+pub(crate) fn permutation(rng: &mut StdRng, perm: &mut Vec<usize>, n: usize) {
+    perm.clear();
+    perm.extend(0..n);
+    for i in (1..n).rev() {
+        let j = rng.random_range(0..=i);
+        perm.swap(i, j);
+    }
+}
+
+/// The stop rules, curve and observer every GEO-family run shares.
+pub(crate) struct RunLoop<'a, 'c> {
+    pub budget: &'a Budget,
+    pub control: &'a mut RunControl<'c>,
+    pub cap: u64,
+    pub evaluations: u64,
+    pub curve: Vec<Real>,
+}
+
+impl<'a, 'c> RunLoop<'a, 'c> {
+    pub fn new(budget: &'a Budget, control: &'a mut RunControl<'c>, cap: u64) -> Self {
+        Self { budget, control, cap, evaluations: 0, curve: Vec::with_capacity(budget.iterations) }
+    }
+
+    /// Why the run must stop before an iteration needing `needed` evaluations, if it must.
+    pub fn stop_before(&self, needed: u64) -> Option<StopReason> {
+        if self.control.cancelled() {
+            Some(StopReason::Cancelled)
+        } else if self.budget.deadline.is_some_and(|d| Instant::now() >= d) {
+            Some(StopReason::Deadline)
+        } else if self.evaluations + needed > self.cap {
+            Some(StopReason::EvaluationBudget)
+        } else {
+            None
+        }
+    }
+
+    /// Records iteration `t`'s best value and reports it.
+    pub fn finish_iteration(&mut self, t: usize, best: Real) {
+        self.curve.push(best);
+        let progress =
+            Progress { iteration: t, iterations: self.budget.iterations, best_fitness: best, evaluations: self.evaluations };
+        self.control.report(&progress);
+    }
+
+    /// The run's outcome from the flock's best memory.
+    pub fn outcome(self, flock: &Flock, stop: StopReason) -> Outcome {
+        let b = flock.best();
+        Outcome {
+            best: flock.memory(b).to_vec(),
+            best_value: flock.f_mem[b],
+            curve: self.curve,
+            evaluations: self.evaluations,
+            stop,
+        }
+    }
+}
+
+/// The reference GEO. A run costs N·(T+1) evaluations.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Geo;
+
+impl Optimizer for Geo {
+    fn name(&self) -> &'static str {
+        "geo"
+    }
+
+    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+        let size = budget.population.max(1);
+        let cap = budget.max_evaluations.unwrap_or(u64::MAX);
+        let mut run = RunLoop::new(budget, control, cap);
+        let mut flock = Flock::new(objective, size, rng);
+        run.evaluations = size as u64;
+        let (lb, ub) = (objective.lower(), objective.upper());
+        let mut perm = Vec::with_capacity(size);
+        for t in 1..=budget.iterations {
+            if let Some(stop) = run.stop_before(size as u64) {
+                return run.outcome(&flock, stop);
+            }
+            let (pa, pc) = propensities(t, budget.iterations);
+            permutation(rng, &mut perm, size);
+            for i in 0..size {
+                flock.hunt(i, perm[i], pa, pc, rng, lb, ub);
+            }
+            for i in 0..size {
+                let f = evaluate(objective, flock.position(i));
+                flock.remember(i, f);
+            }
+            run.evaluations += size as u64;
+            let best = flock.f_mem[flock.best()];
+            run.finish_iteration(t, best);
+        }
+        run.outcome(&flock, StopReason::Completed)
+    }
+}

@@ -1,0 +1,221 @@
+//! A local gradient stage: BFGS (inverse-Hessian) steps with a backtracking Armijo line search
+//! inside a box, one objective evaluation (value and analytic gradient) per call, so a caller
+//! can spend evaluations on it in slices. IGEO's gradient step (eq. 23) and the path refiner
+//! use it.
+
+use super::Objective;
+use crate::math::Real;
+
+/// Sufficient-decrease constant of the Armijo rule.
+const ARMIJO: Real = 1e-4;
+/// The line search gives up below this step fraction.
+const MIN_STEP: Real = 1e-10;
+/// Relative decrease under which an accepted step counts as no progress.
+const FLAT: Real = 1e-14;
+/// After this many accepted steps without progress the stage has converged.
+const FLAT_STEPS: usize = 3;
+
+/// BFGS state on one point: `θ ← θ − η H ∇J(θ)`, with `H` the inverse-Hessian estimate and `η`
+/// from the line search.
+#[derive(Debug, Clone)]
+pub struct Bfgs {
+    dim: usize,
+    x: Vec<Real>,
+    f: Real,
+    g: Vec<Real>,
+    h: Vec<Real>,
+    started: bool,
+    scaled: bool,
+    direction: Vec<Real>,
+    slope: Real,
+    alpha: Real,
+    trial: Vec<Real>,
+    trial_g: Vec<Real>,
+    first_step: Real,
+    flat: usize,
+    done: bool,
+}
+
+impl Bfgs {
+    /// A stage starting at `x0`; `first_step` (same unit as `x`) bounds the length of the very
+    /// first step, before any curvature is known.
+    pub fn new(x0: &[Real], first_step: Real) -> Self {
+        let dim = x0.len();
+        Self {
+            dim,
+            x: x0.to_vec(),
+            f: Real::INFINITY,
+            g: vec![0.0; dim],
+            h: identity(dim),
+            started: false,
+            scaled: false,
+            direction: vec![0.0; dim],
+            slope: 0.0,
+            alpha: 1.0,
+            trial: vec![0.0; dim],
+            trial_g: vec![0.0; dim],
+            first_step,
+            flat: 0,
+            done: dim == 0,
+        }
+    }
+
+    /// The current point.
+    pub fn point(&self) -> &[Real] {
+        &self.x
+    }
+
+    /// The objective at the current point (+∞ before the first evaluation).
+    pub fn value(&self) -> Real {
+        self.f
+    }
+
+    /// True once the stage cannot make progress.
+    pub fn converged(&self) -> bool {
+        self.done
+    }
+
+    /// One evaluation: the first call evaluates the start; later calls try one line-search
+    /// point and accept it or shrink the step. Returns true when the current point improved.
+    pub fn step(&mut self, objective: &dyn Objective) -> bool {
+        if self.done {
+            return false;
+        }
+        let (lb, ub) = (objective.lower(), objective.upper());
+        if !self.started {
+            self.f = objective.value_and_gradient(&self.x, &mut self.g);
+            self.started = true;
+            if !self.f.is_finite() {
+                self.done = true;
+            }
+            self.new_direction();
+            return false;
+        }
+        for j in 0..self.dim {
+            self.trial[j] = (self.x[j] + self.alpha * self.direction[j]).clamp(lb[j], ub[j]);
+        }
+        let ft = objective.value_and_gradient(&self.trial, &mut self.trial_g);
+        if ft.is_finite() && ft <= self.f + ARMIJO * self.alpha * self.slope {
+            self.accept(ft);
+            true
+        } else {
+            // Minimiser of the quadratic through f, slope and ft, kept within [0.1, 0.5] α.
+            let a = self.alpha;
+            let curvature = ft - self.f - a * self.slope;
+            let guess = if ft.is_finite() && curvature > 0.0 { -self.slope * a * a / (2.0 * curvature) } else { 0.1 * a };
+            self.alpha = guess.clamp(0.1 * a, 0.5 * a);
+            if self.alpha < MIN_STEP {
+                self.done = true;
+            }
+            false
+        }
+    }
+
+    fn accept(&mut self, ft: Real) {
+        let d = self.dim;
+        let s: Vec<Real> = (0..d).map(|j| self.trial[j] - self.x[j]).collect();
+        let y: Vec<Real> = (0..d).map(|j| self.trial_g[j] - self.g[j]).collect();
+        let sy: Real = s.iter().zip(&y).map(|(a, b)| a * b).sum();
+        let yy: Real = y.iter().map(|v| v * v).sum();
+        let ss: Real = s.iter().map(|v| v * v).sum();
+        let progress = self.f - ft;
+        self.flat = if progress <= FLAT * self.f.abs().max(1.0) { self.flat + 1 } else { 0 };
+        if sy > 1e-12 * (ss * yy).sqrt() && sy > 0.0 {
+            if !self.scaled {
+                let scale = sy / yy;
+                self.h = identity(d).into_iter().map(|v| v * scale).collect();
+                self.scaled = true;
+            }
+            self.update_inverse_hessian(&s, &y, sy);
+        }
+        self.x.copy_from_slice(&self.trial);
+        self.g.copy_from_slice(&self.trial_g);
+        self.f = ft;
+        if self.flat >= FLAT_STEPS || ss == 0.0 {
+            self.done = true;
+        }
+        self.new_direction();
+    }
+
+    /// `H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ`, `ρ = 1 / (yᵀ s)`.
+    fn update_inverse_hessian(&mut self, s: &[Real], y: &[Real], sy: Real) {
+        let d = self.dim;
+        let rho = 1.0 / sy;
+        let hy: Vec<Real> = (0..d).map(|i| (0..d).map(|j| self.h[i * d + j] * y[j]).sum()).collect();
+        let yhy: Real = y.iter().zip(&hy).map(|(a, b)| a * b).sum();
+        let c = rho * rho * yhy + rho;
+        for i in 0..d {
+            for j in 0..d {
+                self.h[i * d + j] += c * s[i] * s[j] - rho * (hy[i] * s[j] + s[i] * hy[j]);
+            }
+        }
+    }
+
+    /// `direction = −H g`; falls back to steepest descent (and resets `H`) when that is not a
+    /// descent direction. The first direction is scaled to `first_step`.
+    fn new_direction(&mut self) {
+        let d = self.dim;
+        for i in 0..d {
+            self.direction[i] = -(0..d).map(|j| self.h[i * d + j] * self.g[j]).sum::<Real>();
+        }
+        self.slope = self.direction.iter().zip(&self.g).map(|(a, b)| a * b).sum();
+        let g_norm = self.g.iter().map(|v| v * v).sum::<Real>().sqrt();
+        if g_norm == 0.0 || !g_norm.is_finite() {
+            self.done = true;
+            return;
+        }
+        if !self.scaled || self.slope >= 0.0 {
+            let scale = self.first_step / g_norm;
+            self.h = identity(d);
+            self.scaled = false;
+            for i in 0..d {
+                self.direction[i] = -scale * self.g[i];
+            }
+            self.slope = -scale * g_norm * g_norm;
+        }
+        self.alpha = 1.0;
+    }
+}
+
+fn identity(d: usize) -> Vec<Real> {
+    let mut h = vec![0.0; d * d];
+    for i in 0..d {
+        h[i * d + i] = 1.0;
+    }
+    h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Quadratic;
+    impl Objective for Quadratic {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn lower(&self) -> &[Real] {
+            &[-10.0, -10.0]
+        }
+        fn upper(&self) -> &[Real] {
+            &[10.0, 10.0]
+        }
+        fn value(&self, x: &[Real]) -> Real {
+            (x[0] - 1.0).powi(2) + 100.0 * (x[1] + 2.0).powi(2)
+        }
+        fn value_and_gradient(&self, x: &[Real], g: &mut [Real]) -> Real {
+            g[0] = 2.0 * (x[0] - 1.0);
+            g[1] = 200.0 * (x[1] + 2.0);
+            self.value(x)
+        }
+    }
+
+    #[test]
+    fn finds_the_minimum_of_an_ill_conditioned_quadratic() {
+        let mut b = Bfgs::new(&[5.0, 5.0], 1.0);
+        for _ in 0..60 {
+            b.step(&Quadratic);
+        }
+        assert!((b.point()[0] - 1.0).abs() < 1e-6 && (b.point()[1] + 2.0).abs() < 1e-6, "{:?}", b.point());
+    }
+}

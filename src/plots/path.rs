@@ -1,0 +1,205 @@
+//! The spheres and the path (the paper's Figs. 7 and 9) in three orthographic views (XY, XZ,
+//! YZ) and an isometric one, at equal scale on both axes, in mm. The optimiser's own path, the
+//! returned (refined) path and, when there is a trajectory, the tool path the arm follows are
+//! drawn over translucent spheres, so no path hides behind a sphere.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::PlotError;
+use super::projection::View;
+use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
+use crate::geometry::Sphere;
+use crate::plan::PlanResult;
+
+/// Figure size (px).
+const SIZE: (u32, u32) = (1300, 1400);
+/// Height of the figure's legend strip (px).
+const LEGEND_H: u32 = 70;
+/// Margin around each panel's plot (px).
+const MARGIN: u32 = 16;
+/// Width of the vertical axis labels (px).
+const Y_LABELS: u32 = 80;
+/// Height of the horizontal axis labels (px).
+const X_LABELS: u32 = 55;
+/// Vertices of a sphere's outline polygon.
+const OUTLINE_VERTICES: usize = 72;
+
+/// The returned path's colour.
+const RETURNED: RGBColor = style::PALETTE[0];
+/// The optimiser's path colour.
+const OPTIMISER: RGBColor = style::PALETTE[1];
+/// The followed tool path's colour.
+const FOLLOWED: RGBColor = style::PALETTE[3];
+
+/// One polyline of the figure: a name for the legend, its colour and width, its points (mm).
+struct Series<'a> {
+    name: String,
+    color: RGBColor,
+    width: u32,
+    points: &'a [[f64; 3]],
+}
+
+/// The series of `result`, drawn bottom to top.
+fn series(result: &PlanResult) -> Vec<Series<'_>> {
+    let mut out = vec![Series {
+        name: format!("optimiser's path ({:.1} mm)", result.optimizer_path.length),
+        color: OPTIMISER,
+        width: 2,
+        points: &result.optimizer_path.points,
+    }];
+    if let Some(tool) = &result.tool_path {
+        out.push(Series { name: "tool path of the trajectory".to_owned(), color: FOLLOWED, width: 2, points: tool });
+    }
+    out.push(Series {
+        name: format!("returned path ({:.1} mm)", result.path.length),
+        color: RETURNED,
+        width: 4,
+        points: &result.path.points,
+    });
+    out
+}
+
+/// Draws `result`'s paths among `spheres` as SVG: four panels and a legend.
+pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotError> {
+    let series = series(result);
+    let (Some(&start), Some(&goal)) = (result.path.points.first(), result.path.points.last()) else {
+        return Err(PlotError::Empty("the path has no points"));
+    };
+    let verdict = if result.path.collision_free { "collision-free" } else { "COLLIDES" };
+    let title = format!(
+        "{} path among {} sphere(s): {:.1} mm, {verdict}, clearance {:.1} mm",
+        result.algorithm.as_str().to_uppercase(),
+        spheres.len(),
+        result.path.length,
+        result.path.min_clearance
+    );
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE)?;
+        let body = root.titled(&title, style::bold(CAPTION))?;
+        let (grid, legend) = body.split_vertically(body.dim_in_pixel().1 - LEGEND_H);
+        for (panel, view) in grid.split_evenly((2, 2)).iter().zip(View::ALL) {
+            draw_panel(panel, view, &series, spheres, start, goal)?;
+        }
+        let mut entries: Vec<(Swatch, String)> =
+            series.iter().map(|s| (Swatch::Line(s.color, s.width), s.name.clone())).collect();
+        entries.push((Swatch::Disc(style::START), "start".to_owned()));
+        entries.push((Swatch::Disc(style::GOAL), "goal".to_owned()));
+        entries.push((Swatch::Sphere, "sphere (numbered)".to_owned()));
+        style::legend_strip(&legend, &entries)?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+/// Panel ranges (mm) that hold every sphere and point with equal scale on both axes, for a plot
+/// area of `pixels` (width, height).
+fn equal_scale_ranges(view: View, series: &[Series], spheres: &[Sphere], pixels: (u32, u32)) -> [(f64, f64); 2] {
+    let mut us = Vec::new();
+    let mut vs = Vec::new();
+    for p in series.iter().flat_map(|s| s.points.iter()) {
+        let (u, v) = view.project(*p);
+        us.push(u);
+        vs.push(v);
+    }
+    for s in spheres {
+        let (u, v) = view.project(s.center);
+        us.extend([u - s.radius, u + s.radius]);
+        vs.extend([v - s.radius, v + s.radius]);
+    }
+    let (u0, u1) = style::padded_range(us, 0.06).unwrap_or((-1.0, 1.0));
+    let (v0, v1) = style::padded_range(vs, 0.06).unwrap_or((-1.0, 1.0));
+    let (w, h) = (f64::from(pixels.0.max(1)), f64::from(pixels.1.max(1)));
+    let mm_per_px = ((u1 - u0) / w).max((v1 - v0) / h);
+    let (uc, vc) = ((u0 + u1) / 2.0, (v0 + v1) / 2.0);
+    [(uc - mm_per_px * w / 2.0, uc + mm_per_px * w / 2.0), (vc - mm_per_px * h / 2.0, vc + mm_per_px * h / 2.0)]
+}
+
+/// Draws one view: spheres, then the series, then start and goal.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, Shift>,
+    view: View,
+    series: &[Series],
+    spheres: &[Sphere],
+    start: [f64; 3],
+    goal: [f64; 3],
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let area = panel.titled(view.caption(), style::bold(AXIS))?;
+    let (w, h) = area.dim_in_pixel();
+    let plot_px = (w.saturating_sub(2 * MARGIN + Y_LABELS), h.saturating_sub(2 * MARGIN + X_LABELS));
+    let [(u0, u1), (v0, v1)] = equal_scale_ranges(view, series, spheres, plot_px);
+    let mut chart = ChartBuilder::on(&area)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS)
+        .build_cartesian_2d(u0..u1, v0..v1)?;
+    let (x_desc, y_desc) = view.axis_names();
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&style::whole)
+        .y_label_formatter(&style::whole)
+        .axis_desc_style(style::font(AXIS))
+        .label_style(style::font(LABEL))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()?;
+    for (k, s) in spheres.iter().enumerate() {
+        let (cu, cv) = view.project(s.center);
+        let outline: Vec<(f64, f64)> = (0..OUTLINE_VERTICES)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / OUTLINE_VERTICES as f64;
+                (cu + s.radius * t.cos(), cv + s.radius * t.sin())
+            })
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(outline.clone(), style::SPHERE.mix(0.45).filled())))?;
+        let mut ring = outline;
+        ring.push(ring[0]);
+        chart.draw_series(std::iter::once(PathElement::new(ring, style::GREY.stroke_width(1))))?;
+        let number = style::font(LABEL).color(&style::GREY).pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new(format!("{}", k + 1), (cu, cv), number)))?;
+    }
+    for s in series {
+        let pts: Vec<(f64, f64)> = s.points.iter().map(|&p| view.project(p)).collect();
+        chart.draw_series(LineSeries::new(pts.iter().copied(), s.color.stroke_width(s.width)))?;
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, s.width + 1, s.color.filled())))?;
+    }
+    for (p, color, name) in [(start, style::START, "start"), (goal, style::GOAL, "goal")] {
+        let at = view.project(p);
+        chart.draw_series(std::iter::once(Circle::new(at, 9, color.filled())))?;
+        chart.draw_series(std::iter::once(Circle::new(at, 9, BLACK.stroke_width(2))))?;
+        let label = style::bold(LABEL).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Bottom));
+        chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(name, (12, -8), label)))?;
+    }
+    if view == View::Isometric {
+        draw_axis_triad(&chart.plotting_area().strip_coord_spec(), view)?;
+    }
+    Ok(())
+}
+
+/// Draws small x, y, z arrows in the lower-left corner of an isometric panel, so the reader
+/// can tell the world axes apart.
+fn draw_axis_triad<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, view: View) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (_, h) = area.dim_in_pixel();
+    let origin = (40i32, h as i32 - 40);
+    for (axis, name) in [([1.0, 0.0, 0.0], "x"), ([0.0, 1.0, 0.0], "y"), ([0.0, 0.0, 1.0], "z")] {
+        let (du, dv) = view.project(axis);
+        let tip = (origin.0 + (du * 32.0).round() as i32, origin.1 - (dv * 32.0).round() as i32);
+        area.draw(&PathElement::new(vec![origin, tip], BLACK.stroke_width(2)))?;
+        let text = (origin.0 + (du * 44.0).round() as i32, origin.1 - (dv * 44.0).round() as i32);
+        let style = style::bold(LABEL).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Center));
+        area.draw(&Text::new(name, text, style))?;
+    }
+    Ok(())
+}

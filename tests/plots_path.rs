@@ -1,0 +1,88 @@
+//! The path figure: four views, both paths in each, spheres, start and goal, axes in mm.
+
+#[path = "plots_support/mod.rs"]
+mod support;
+
+use eyrie::plots::path_svg;
+use support::{count, plan_result, polylines, straight, texts};
+
+/// Stroke colours the figure documents: the returned path blue, the optimiser's vermillion.
+const RETURNED: &str = "#0072B2";
+const OPTIMISER: &str = "#D55E00";
+
+fn four_spheres() -> (Vec<eyrie::geometry::Sphere>, [f64; 3], [f64; 3]) {
+    let s = eyrie::scenarios::all().iter().find(|s| s.name == "paper/four").expect("paper/four is built in");
+    (s.obstacles.clone(), s.start.position.expect("start"), s.goal.position.expect("goal"))
+}
+
+#[test]
+fn both_paths_appear_in_each_of_the_four_views_with_every_point() {
+    let (spheres, start, goal) = four_spheres();
+    let lifted = [start[0] + 100.0, start[1] + 300.0, start[2] + 250.0];
+    let mut optimizer = straight(start, lifted, 3);
+    optimizer.extend(straight(lifted, goal, 3).into_iter().skip(1)); // 5 points
+    let returned = straight(start, goal, 11);
+    let svg = path_svg(&plan_result(optimizer, returned, vec![1.0], None), &spheres).expect("drawn");
+    let lines = polylines(&svg);
+    assert_eq!(count(&lines, OPTIMISER, 5), 4, "optimiser's path once per view");
+    assert_eq!(count(&lines, RETURNED, 11), 4, "returned path once per view");
+    // Each sphere outline is a closed ring (72 vertices + the first again) in each view.
+    assert_eq!(lines.iter().filter(|l| l.points.len() == 73).count(), 4 * spheres.len());
+}
+
+#[test]
+fn the_views_carry_their_axis_names_in_mm_and_the_markers() {
+    let (spheres, start, goal) = four_spheres();
+    let svg = path_svg(&plan_result(straight(start, goal, 5), straight(start, goal, 5), vec![1.0], None), &spheres)
+        .expect("drawn");
+    let t = texts(&svg);
+    for needed in [
+        "Top view (XY)",
+        "Front view (XZ)",
+        "Side view (YZ)",
+        "Isometric view",
+        "x (mm)",
+        "y (mm)",
+        "z (mm)",
+        "start",
+        "goal",
+        "sphere (numbered)",
+    ] {
+        assert!(t.iter().any(|s| s == needed), "missing text {needed:?} in {t:?}");
+    }
+    // The straight line is 821.58 mm (the paper's start and goal); the legend quotes it.
+    assert!(t.iter().any(|s| s.contains("821.6 mm")), "{t:?}");
+}
+
+#[test]
+fn the_top_view_keeps_equal_scale_so_a_sphere_is_round() {
+    let (spheres, start, goal) = four_spheres();
+    let svg = path_svg(&plan_result(straight(start, goal, 5), straight(start, goal, 5), vec![1.0], None), &spheres)
+        .expect("drawn");
+    for ring in polylines(&svg).iter().filter(|l| l.points.len() == 73) {
+        let xs = ring.points.iter().map(|p| p.0);
+        let ys = ring.points.iter().map(|p| p.1);
+        let w = xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min);
+        let h = ys.clone().fold(f64::MIN, f64::max) - ys.fold(f64::MAX, f64::min);
+        assert!((w - h).abs() <= 2.0, "a sphere drawn {w} px wide and {h} px high");
+    }
+}
+
+#[test]
+fn a_path_without_points_is_an_error() {
+    let result = plan_result(Vec::new(), Vec::new(), vec![1.0], None);
+    assert!(path_svg(&result, &[]).is_err());
+}
+
+#[test]
+fn zz_dump() {
+    let (spheres, start, goal) = four_spheres();
+    let lifted = [start[0] + 100.0, start[1] + 300.0, start[2] + 250.0];
+    let mut optimizer = straight(start, lifted, 3);
+    optimizer.extend(straight(lifted, goal, 3).into_iter().skip(1));
+    let returned = straight(start, goal, 11);
+    let r = plan_result(optimizer, returned, (0..200).map(|i| 900.0 + 80000.0 * (-(i as f64) / 10.0).exp()).collect(), Some(support::quintic_trajectory(6, 201)));
+    std::fs::write("/tmp/p_path.svg", path_svg(&r, &spheres).unwrap()).unwrap();
+    std::fs::write("/tmp/p_conv.svg", eyrie::plots::convergence_svg("Convergence", &[eyrie::plots::plan_curve(&r)]).unwrap()).unwrap();
+    std::fs::write("/tmp/p_joints.svg", eyrie::plots::joints_svg(r.trajectory.as_ref().unwrap(), &eyrie::kinematics::ArmSpec::paper()).unwrap()).unwrap();
+}
