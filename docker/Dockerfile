@@ -31,7 +31,7 @@ RUN cargo build --release --locked --bin eyrie \
 FROM gcr.io/distroless/cc-debian12:nonroot
 COPY --from=builder /out/eyrie /usr/local/bin/eyrie
 USER nonroot:nonroot
-ENV EYRIE_BIND=0.0.0.0:8080 RUST_LOG=info
+ENV EYRIE_BIND=0.0.0.0:8080 EYRIE_LOG_FORMAT=json RUST_LOG=info
 EXPOSE 8080
 STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 CMD ["eyrie", "healthcheck"]

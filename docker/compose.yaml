@@ -10,6 +10,7 @@ services:
       - "8080:8080"
     environment:
       EYRIE_BIND: 0.0.0.0:8080
+      EYRIE_LOG_FORMAT: json
       RUST_LOG: info
     healthcheck:
       test: ["CMD", "eyrie", "healthcheck"]
@@ -19,7 +20,7 @@ services:
       retries: 3
     restart: unless-stopped
     stop_signal: SIGTERM
-    stop_grace_period: 30s
+    stop_grace_period: 35s   # > EYRIE_SHUTDOWN_GRACE_SECS (30 s) so jobs drain
     init: true
     read_only: true
     cap_drop: [ALL]

@@ -30,7 +30,8 @@ fn exec_form(line: &str) -> Vec<String> {
 /// Parses the runtime stage (the last `FROM`) of the Dockerfile.
 fn image() -> Image {
     let runtime = DOCKERFILE.rsplit_once("\nFROM ").expect("a multi-stage Dockerfile").1;
-    let mut image = Image { env: Vec::new(), cmd: Vec::new(), healthcheck: Vec::new(), stop_signal: String::new(), exposed: 0 };
+    let mut image =
+        Image { env: Vec::new(), cmd: Vec::new(), healthcheck: Vec::new(), stop_signal: String::new(), exposed: 0 };
     for line in runtime.lines().map(str::trim) {
         if let Some(rest) = line.strip_prefix("ENV ") {
             for pair in rest.split_whitespace() {

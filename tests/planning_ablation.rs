@@ -61,15 +61,21 @@ fn ablation_table() {
 #[test]
 #[ignore = "parameter sweep; run in release"]
 fn sweep() {
-    let shares: Vec<f64> = std::env::var("SHARES").unwrap_or("0.1".into()).split(',').map(|v| v.parse().unwrap()).collect();
-    let stag: Vec<f64> = std::env::var("STAG").unwrap_or("0.05".into()).split(',').map(|v| v.parse().unwrap()).collect();
+    let shares: Vec<f64> =
+        std::env::var("SHARES").unwrap_or("0.1".into()).split(',').map(|v| v.parse().unwrap()).collect();
+    let stag: Vec<f64> =
+        std::env::var("STAG").unwrap_or("0.05".into()).split(',').map(|v| v.parse().unwrap()).collect();
+    let basin: Vec<f64> =
+        std::env::var("BASIN").unwrap_or("0.01".into()).split(',').map(|v| v.parse().unwrap()).collect();
     for s in scenarios::with_prefix("paper/") {
         let p = problem(s, 3);
-        for &g in &shares {
-            for &st in &stag {
-                let opt = Igeo { gradient_share: g, stagnation_share: st, ..Igeo::default() };
-                let (mean, best, worst, _) = stats(&opt, &p);
-                println!("{} g={g} st={st}: mean {mean:.2} best {best:.2} worst {worst:.2}", s.name);
+        for &b in &basin {
+            for &g in &shares {
+                for &st in &stag {
+                    let opt = Igeo { gradient_share: g, stagnation_share: st, basin_share: b, ..Igeo::default() };
+                    let (mean, best, worst, _) = stats(&opt, &p);
+                    println!("{} b={b} g={g} st={st}: mean {mean:.2} best {best:.2} worst {worst:.2}", s.name);
+                }
             }
         }
     }

@@ -13,7 +13,8 @@ fn decay(from: f64, to: f64, n: usize) -> Vec<f64> {
 
 #[test]
 fn a_plan_draws_one_line_with_a_point_per_iteration() {
-    let result = plan_result(straight([0.0; 3], [1.0; 3], 3), straight([0.0; 3], [1.0; 3], 3), decay(900.0, 850.0, 137), None);
+    let result =
+        plan_result(straight([0.0; 3], [1.0; 3], 3), straight([0.0; 3], [1.0; 3], 3), decay(900.0, 850.0, 137), None);
     let svg = convergence_svg("plan", &[plan_curve(&result)]).expect("drawn");
     let lines = polylines(&svg);
     assert_eq!(lines.iter().filter(|l| l.points.len() == 137).count(), 1);
@@ -67,7 +68,8 @@ fn a_real_bench_gives_one_figure_per_scenario_with_a_line_and_band_per_algorithm
     let report = run_bench(&spec, None, &|_| {}).expect("bench runs");
     let dir = std::env::temp_dir().join(format!("eyrie-plots-{}", std::process::id()));
     let written = eyrie::plots::write_bench_plots(&dir, &report).expect("written");
-    let names: Vec<String> = written.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        written.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect();
     assert_eq!(names, ["convergence-paper-one.svg", "convergence-paper-two.svg"]);
     for (path, cell) in written.iter().zip(report.curves.chunks(2)) {
         let svg = std::fs::read_to_string(path).expect("read");

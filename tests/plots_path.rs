@@ -69,20 +69,18 @@ fn the_top_view_keeps_equal_scale_so_a_sphere_is_round() {
 }
 
 #[test]
-fn a_path_without_points_is_an_error() {
-    let result = plan_result(Vec::new(), Vec::new(), vec![1.0], None);
-    assert!(path_svg(&result, &[]).is_err());
+fn when_the_paths_coincide_the_thin_optimiser_line_is_drawn_over_the_wide_returned_one() {
+    let (spheres, start, goal) = four_spheres();
+    let same = straight(start, goal, 7);
+    let svg = path_svg(&plan_result(same.clone(), same, vec![1.0], None), &spheres).expect("drawn");
+    let lines = polylines(&svg);
+    let first = |color: &str| lines.iter().position(|l| l.stroke == color && l.points.len() == 7).expect("drawn");
+    assert!(first(RETURNED) < first(OPTIMISER), "the optimiser's path must come later, on top");
+    assert!(texts(&svg).iter().any(|t| t.contains("not refined: the same points")));
 }
 
 #[test]
-fn zz_dump() {
-    let (spheres, start, goal) = four_spheres();
-    let lifted = [start[0] + 100.0, start[1] + 300.0, start[2] + 250.0];
-    let mut optimizer = straight(start, lifted, 3);
-    optimizer.extend(straight(lifted, goal, 3).into_iter().skip(1));
-    let returned = straight(start, goal, 11);
-    let r = plan_result(optimizer, returned, (0..200).map(|i| 900.0 + 80000.0 * (-(i as f64) / 10.0).exp()).collect(), Some(support::quintic_trajectory(6, 201)));
-    std::fs::write("/tmp/p_path.svg", path_svg(&r, &spheres).unwrap()).unwrap();
-    std::fs::write("/tmp/p_conv.svg", eyrie::plots::convergence_svg("Convergence", &[eyrie::plots::plan_curve(&r)]).unwrap()).unwrap();
-    std::fs::write("/tmp/p_joints.svg", eyrie::plots::joints_svg(r.trajectory.as_ref().unwrap(), &eyrie::kinematics::ArmSpec::paper()).unwrap()).unwrap();
+fn a_path_without_points_is_an_error() {
+    let result = plan_result(Vec::new(), Vec::new(), vec![1.0], None);
+    assert!(path_svg(&result, &[]).is_err());
 }

@@ -157,17 +157,17 @@ fi
 # Known values of the paper's arm (standard D-H reading of Table 1), flange frame.
 req POST /v1/kinematics/fk '{"joints": [0, 0, 0, 0, 0, 0]}'
 expect "FK at q = 0 is (0, -174, 530) mm" 200 \
-    '(.position[0] | fabs) < 1e-6 and ((.position[1] + 174) | fabs) < 1e-6 and ((.position[2] - 530) | fabs) < 1e-6'
+    '(.pose.position[0] | fabs) < 1e-6 and ((.pose.position[1] + 174) | fabs) < 1e-6 and ((.pose.position[2] - 530) | fabs) < 1e-6'
 req POST /v1/kinematics/fk '{"joints": [0.1, -0.5, 1.0, 0.3, 1.2, -0.4]}'
 expect "FK at q = (0.1, -0.5, 1.0, 0.3, 1.2, -0.4) is (63.833, -124.892, 457.902) mm" 200 \
-    '((.position[0] - 63.833) | fabs) < 1e-3 and ((.position[1] + 124.892) | fabs) < 1e-3 and ((.position[2] - 457.902) | fabs) < 1e-3'
-POSE=$(jq -c '{position: .position, quaternion: .quaternion}' <<<"$BODY")
+    '((.pose.position[0] - 63.833) | fabs) < 1e-3 and ((.pose.position[1] + 124.892) | fabs) < 1e-3 and ((.pose.position[2] - 457.902) | fabs) < 1e-3'
+POSE=$(jq -c "{pose: {position: .pose.position, quaternion: .pose.quaternion}}" <<<"$BODY")
 req POST /v1/kinematics/ik "$POSE"
 expect "IK of that pose returns solutions" 200 '(.solutions | length) >= 1'
 FIRST=$(jq -c '.solutions[0].joints // .solutions[0]' <<<"$BODY")
 req POST /v1/kinematics/fk "{\"joints\": $FIRST}"
 expect "FK of the first IK solution is the pose again (1e-3 mm)" 200 \
-    '((.position[0] - 63.833) | fabs) < 1e-3 and ((.position[1] + 124.892) | fabs) < 1e-3 and ((.position[2] - 457.902) | fabs) < 1e-3'
+    '((.pose.position[0] - 63.833) | fabs) < 1e-3 and ((.pose.position[1] + 124.892) | fabs) < 1e-3 and ((.pose.position[2] - 457.902) | fabs) < 1e-3'
 
 # --- OpenAPI --------------------------------------------------------------------------------
 req GET /openapi.json

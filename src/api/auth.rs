@@ -32,7 +32,8 @@ pub async fn require_token(State(state): State<AppState>, request: Request, next
     {
         let given = request.headers().get(header::AUTHORIZATION).map(|v| v.as_bytes());
         if !token_matches(given, expected) {
-            let detail = ErrorDetail::new(ErrorCode::Unauthorized, "a valid `Authorization: Bearer <token>` is required");
+            let detail =
+                ErrorDetail::new(ErrorCode::Unauthorized, "a valid `Authorization: Bearer <token>` is required");
             return ApiError::new(detail).into_response();
         }
     }

@@ -114,7 +114,9 @@ impl From<SubmitError> for ApiError {
         let detail = ErrorDetail::new(ErrorCode::Overloaded, e.to_string());
         match e {
             SubmitError::Overloaded { workers, queue } => Self::new(ErrorDetail {
-                details: Some(serde_json::json!({ "workers": workers, "queue": queue, "retry_after_s": RETRY_AFTER_SECS })),
+                details: Some(
+                    serde_json::json!({ "workers": workers, "queue": queue, "retry_after_s": RETRY_AFTER_SECS }),
+                ),
                 ..detail
             }),
             SubmitError::ShuttingDown => Self::with_status(StatusCode::SERVICE_UNAVAILABLE, detail),

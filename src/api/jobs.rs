@@ -20,7 +20,9 @@ use super::AppState;
 use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
 use super::plan::timed_execute;
-use crate::jobs::{ErrorDetail, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobStatus, JobView, JobWork, ListQuery};
+use crate::jobs::{
+    ErrorDetail, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobStatus, JobView, JobWork, ListQuery,
+};
 use crate::plan::PlanRequest;
 use crate::plan::validate::validate;
 use crate::planning::{Progress, RunControl};
@@ -64,7 +66,10 @@ fn unknown(id: JobId) -> ApiError {
         (status = 429, description = "`OVERLOADED`; see `Retry-After`", body = ErrorBody,
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
-pub async fn submit(State(state): State<AppState>, ApiJson(request): ApiJson<PlanRequest>) -> Result<Response, ApiError> {
+pub async fn submit(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<PlanRequest>,
+) -> Result<Response, ApiError> {
     if let Some(ms) = request.deadline_ms {
         state.config.deadline_ms(Some(ms))?;
     }
@@ -145,7 +150,8 @@ pub async fn cancel(State(state): State<AppState>, Path(raw): Path<String>) -> R
 }
 
 fn event_of(view: &JobView) -> Event {
-    let (name, body) = if view.status.is_finished() { (view.status.as_str(), view.clone()) } else { ("progress", view.summary()) };
+    let (name, body) =
+        if view.status.is_finished() { (view.status.as_str(), view.clone()) } else { ("progress", view.summary()) };
     // A JobView always encodes (no maps with non-string keys); fall back to a bare event.
     Event::default().event(name).json_data(&body).unwrap_or_else(|_| Event::default().event(name))
 }

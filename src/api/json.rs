@@ -39,7 +39,10 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
             if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
             } else {
-                ApiError::with_status(StatusCode::BAD_REQUEST, ErrorDetail::new(ErrorCode::InvalidRequest, e.body_text()))
+                ApiError::with_status(
+                    StatusCode::BAD_REQUEST,
+                    ErrorDetail::new(ErrorCode::InvalidRequest, e.body_text()),
+                )
             }
         })?;
         parse(&bytes, "").map(ApiJson)
@@ -50,7 +53,8 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
 /// Not JSON at all → 400; JSON of the wrong shape → 422.
 pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiError> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))?;
+    let value =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))?;
     de.end().map_err(|e| rejection(".".to_owned(), &e, prefix))?;
     Ok(value)
 }
@@ -85,7 +89,10 @@ mod tests {
     fn names_the_nested_field_and_picks_400_or_422() {
         let e = parse::<PlanRequest>(br#"{"obstacles": [{"center": [0, 0, 0], "radius": "big"}]}"#, "")
             .expect_err("a string radius is refused");
-        assert_eq!((e.status, e.detail.field.as_deref()), (StatusCode::UNPROCESSABLE_ENTITY, Some("obstacles[0].radius")));
+        assert_eq!(
+            (e.status, e.detail.field.as_deref()),
+            (StatusCode::UNPROCESSABLE_ENTITY, Some("obstacles[0].radius"))
+        );
         let e = parse::<PlanRequest>(b"{\"seed\": ", "").expect_err("truncated JSON is refused");
         assert_eq!(e.status, StatusCode::BAD_REQUEST);
         let e = parse::<PlanRequest>(br#"{"colour": 1}"#, "requests[3]").expect_err("unknown field");

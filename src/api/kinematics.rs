@@ -6,12 +6,21 @@ use axum::routing::post;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use axum::extract::State;
+
 use super::AppState;
 use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
 use crate::kinematics::fk::Frame;
-use crate::kinematics::{ArmSpec, joint_frames, tool_pose};
-use crate::math::{Iso3, Real};
+use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
+use crate::kinematics::{ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose};
+use crate::limits::MAX_COORDINATE_MM;
+use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
+use crate::plan::PlanError;
+
+fn invalid(e: KinematicsError) -> ApiError {
+    ApiError::from(PlanError::from(e))
+}
 
 /// A forward-kinematics request.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -83,14 +92,155 @@ pub struct FkResponse {
         (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody)))]
 pub async fn fk(ApiJson(request): ApiJson<FkRequest>) -> Result<Json<FkResponse>, ApiError> {
     let arm = request.arm.unwrap_or_default();
-    arm.validate("arm").map_err(|e| ApiError::from(crate::plan::PlanError::from(e)))?;
-    arm.validate_joints("joints", &request.joints).map_err(|e| ApiError::from(crate::plan::PlanError::from(e)))?;
+    arm.validate("arm").map_err(invalid)?;
+    arm.validate_joints("joints", &request.joints).map_err(invalid)?;
     let pose = Pose::of(&tool_pose(&arm, &request.joints));
     let frames = joint_frames(&arm, &request.joints).iter().map(FramePose::from).collect();
     Ok(Json(FkResponse { pose, frames }))
 }
 
+/// A target pose: position and one of rotation or quaternion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PoseInput {
+    /// Tool position (mm), each coordinate within ±100 m.
+    pub position: [Real; 3],
+    /// Rotation matrix, 3 rows of 3 (orthonormal within 1e-6, determinant +1).
+    #[serde(default)]
+    pub rotation: Option<[[Real; 3]; 3]>,
+    /// Unit quaternion `[x, y, z, w]` (|q| = 1 within 1e-6).
+    #[serde(default)]
+    pub quaternion: Option<[Real; 4]>,
+}
+
+impl PoseInput {
+    /// The pose as an isometry, checking every number.
+    pub fn isometry(&self) -> Result<Iso3, ApiError> {
+        for (k, &p) in self.position.iter().enumerate() {
+            if !p.is_finite() || p.abs() > MAX_COORDINATE_MM {
+                return Err(ApiError::invalid(format!("pose.position[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
+            }
+        }
+        let rotation = match (&self.rotation, &self.quaternion) {
+            (Some(_), Some(_)) => return Err(ApiError::invalid("pose", "give `rotation` or `quaternion`, not both")),
+            (None, None) => return Err(ApiError::invalid("pose", "needs `rotation` or `quaternion`")),
+            (None, Some([x, y, z, w])) => {
+                let norm = (x * x + y * y + z * z + w * w).sqrt();
+                if !norm.is_finite() || (norm - 1.0).abs() > 1e-6 {
+                    return Err(ApiError::invalid("pose.quaternion", format!("must be a unit quaternion, |q| = {norm}")));
+                }
+                UnitQuat::new_normalize(nalgebra::Quaternion::new(*w, *x, *y, *z))
+            }
+            (Some(rows), None) => {
+                let m = Mat3::from_fn(|r, c| rows[r][c]);
+                let off = (m.transpose() * m - Mat3::identity()).abs().max();
+                if !off.is_finite() || off > 1e-6 || m.determinant() <= 0.0 {
+                    return Err(ApiError::invalid("pose.rotation", format!("must be a rotation matrix, |RᵀR − I| = {off:.2e}")));
+                }
+                UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m))
+            }
+        };
+        Ok(Iso3::from_parts(Vec3::from(self.position).into(), rotation))
+    }
+}
+
+/// An inverse-kinematics request.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"pose": {"position": [0.0, -174.0, 530.0], "quaternion": [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}}))]
+pub struct IkRequest {
+    /// The arm; the paper's Table 1 arm when absent.
+    #[serde(default)]
+    pub arm: Option<ArmSpec>,
+    /// The tool pose to reach.
+    pub pose: PoseInput,
+    /// Joint angles (rad) that order the solutions (nearest first) and start the numeric search.
+    #[serde(default)]
+    pub seed: Option<Vec<Real>>,
+    /// `auto` (default), `analytic` or `numeric`.
+    #[serde(default)]
+    pub method: IkMethod,
+}
+
+/// Inverse kinematics: a tool pose → every joint solution within the limits.
+#[utoipa::path(post, path = "/v1/kinematics/ik", tag = "kinematics", security(("bearer" = [])),
+    request_body = IkRequest,
+    responses(
+        (status = 200, description = "The solutions, nearest the seed first", body = IkResult),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST`, or `NO_IK_SOLUTION` (with the reason's numbers in `details`)", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED`", body = ErrorBody)))]
+pub async fn ik(State(state): State<AppState>, ApiJson(request): ApiJson<IkRequest>) -> Result<Json<IkResult>, ApiError> {
+    let arm = request.arm.unwrap_or_default();
+    arm.validate("arm").map_err(invalid)?;
+    let target = request.pose.isometry()?;
+    let (seed, method) = (request.seed, request.method);
+    let result = state.on_pool(move || crate::kinematics::solve(&arm, &target, seed.as_deref(), method)).await?;
+    let result = result.map_err(invalid)?;
+    if let (true, Some(why)) = (result.solutions.is_empty(), &result.unreachable) {
+        return Err(ApiError::from(PlanError::NoIkSolution {
+            endpoint: "pose",
+            message: why.message.clone(),
+            details: serde_json::json!({ "reason": why.code, "numbers": why.details }),
+        }));
+    }
+    Ok(Json(result))
+}
+
+/// A workspace sweep request.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"samples": 30000, "seed": 0, "point": [350.0, 360.0, 630.0]}))]
+pub struct WorkspaceRequest {
+    /// The arm; the paper's Table 1 arm when absent.
+    #[serde(default)]
+    pub arm: Option<ArmSpec>,
+    /// Configurations to sample, 1 to 1,000,000 (default 30,000, the paper's).
+    #[serde(default)]
+    #[schema(minimum = 1, maximum = 1_000_000)]
+    pub samples: Option<usize>,
+    /// RNG seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// A point (mm) to judge against the reach.
+    #[serde(default)]
+    pub point: Option<[Real; 3]>,
+}
+
+/// Monte Carlo workspace sweep (the paper's section II figure): reach and bounding box.
+#[utoipa::path(post, path = "/v1/kinematics/workspace", tag = "kinematics", security(("bearer" = [])),
+    request_body = WorkspaceRequest,
+    responses(
+        (status = 200, description = "The sweep", body = WorkspaceReport),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST`", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED`", body = ErrorBody)))]
+pub async fn workspace(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<WorkspaceRequest>,
+) -> Result<Json<WorkspaceReport>, ApiError> {
+    let arm = request.arm.unwrap_or_default();
+    arm.validate("arm").map_err(invalid)?;
+    if let Some(p) = request.point
+        && let Some(k) = (0..3).find(|&k| !p[k].is_finite() || p[k].abs() > MAX_COORDINATE_MM)
+    {
+        return Err(ApiError::invalid(format!("point[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
+    }
+    let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
+    let report = state.on_pool(move || sweep(&arm, samples, seed, point)).await?;
+    report.map(Json).map_err(invalid)
+}
+
 /// `POST /v1/kinematics/{fk,ik,workspace}`.
 pub fn router() -> Router<AppState> {
-    Router::new().route("/v1/kinematics/fk", post(fk))
+    Router::new()
+        .route("/v1/kinematics/fk", post(fk))
+        .route("/v1/kinematics/ik", post(ik))
+        .route("/v1/kinematics/workspace", post(workspace))
 }

@@ -57,7 +57,9 @@ impl Metrics {
         let mut out = String::new();
         out.push_str("# HELP eyrie_http_requests_total HTTP requests answered, by method, route and status.\n");
         out.push_str("# TYPE eyrie_http_requests_total counter\n");
-        for ((method, route, status), n) in self.requests.lock().unwrap_or_else(std::sync::PoisonError::into_inner).iter() {
+        for ((method, route, status), n) in
+            self.requests.lock().unwrap_or_else(std::sync::PoisonError::into_inner).iter()
+        {
             let _ = writeln!(
                 out,
                 "eyrie_http_requests_total{{method=\"{method}\",route=\"{}\",status=\"{status}\"}} {n}",

@@ -4,6 +4,7 @@
 
 pub mod arms;
 pub mod auth;
+pub mod benchmarks;
 pub mod error;
 pub mod health;
 pub mod jobs;
@@ -39,7 +40,10 @@ async fn no_route(request: Request) -> ApiError {
 
 async fn wrong_method(request: Request) -> ApiError {
     let message = format!("{} is not allowed on {}", request.method(), request.uri().path());
-    ApiError::with_status(StatusCode::METHOD_NOT_ALLOWED, ErrorDetail::new(crate::error_code::ErrorCode::InvalidRequest, message))
+    ApiError::with_status(
+        StatusCode::METHOD_NOT_ALLOWED,
+        ErrorDetail::new(crate::error_code::ErrorCode::InvalidRequest, message),
+    )
 }
 
 /// Gives the answers that layers produce on their own (body limit, timeout) the API's JSON
@@ -58,7 +62,9 @@ async fn json_errors(request: Request, next: Next) -> Response {
     let code = error::code_for_status(status);
     let message = match status {
         StatusCode::PAYLOAD_TOO_LARGE => "the body is larger than the limit".to_owned(),
-        StatusCode::GATEWAY_TIMEOUT | StatusCode::REQUEST_TIMEOUT => "the request took longer than the server allows".to_owned(),
+        StatusCode::GATEWAY_TIMEOUT | StatusCode::REQUEST_TIMEOUT => {
+            "the request took longer than the server allows".to_owned()
+        }
         s => s.canonical_reason().unwrap_or("error").to_owned(),
     };
     let mut fresh = ApiError::with_status(status, ErrorDetail::new(code, message)).into_response();
@@ -90,6 +96,7 @@ pub fn routes() -> Router<AppState> {
     Router::new()
         .merge(plan::router())
         .merge(jobs::router())
+        .merge(benchmarks::router())
         .merge(plots::router())
         .merge(kinematics::router())
         .merge(arms::router())

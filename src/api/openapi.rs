@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
 
-use super::{AppState, arms, health, jobs, kinematics, metrics, plan, scenarios, state};
+use super::{AppState, arms, benchmarks, health, jobs, kinematics, metrics, plan, plots, scenarios, state};
 use crate::limits;
 
 struct BearerToken;
@@ -23,7 +23,10 @@ impl Modify for BearerToken {
             .scheme(HttpAuthScheme::Bearer)
             .description(Some("Required on every `/v1` route when the server runs with `EYRIE_API_TOKEN`."))
             .build();
-        openapi.components.get_or_insert_with(Default::default).add_security_scheme("bearer", SecurityScheme::Http(scheme));
+        openapi
+            .components
+            .get_or_insert_with(Default::default)
+            .add_security_scheme("bearer", SecurityScheme::Http(scheme));
     }
 }
 
@@ -33,8 +36,8 @@ impl Modify for BearerToken {
     info(title = "Eyrie", description = "Motion planning for 6-axis arms over HTTP. All lengths mm, angles rad, times s."),
     paths(
         plan::plan, plan::batch,
-        jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, super::plots::figure,
-        kinematics::fk,
+        jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, benchmarks::submit, plots::figure,
+        kinematics::fk, kinematics::ik, kinematics::workspace,
         arms::default_arm, scenarios::list, scenarios::get_one,
         health::healthz, health::readyz, metrics::metrics, openapi_json,
     ),
@@ -52,7 +55,11 @@ pub struct ApiDoc;
 /// Every limit a request meets, as `(name, value, what it bounds)`.
 pub fn limit_table() -> Vec<(&'static str, Value, &'static str)> {
     vec![
-        ("max_body_bytes", json!(state::DEFAULT_MAX_BODY_BYTES), "request body (bytes), default; `EYRIE_MAX_BODY_BYTES`"),
+        (
+            "max_body_bytes",
+            json!(state::DEFAULT_MAX_BODY_BYTES),
+            "request body (bytes), default; `EYRIE_MAX_BODY_BYTES`",
+        ),
         ("max_deadline_ms", json!(state::DEFAULT_MAX_DEADLINE_MS), "`deadline_ms`, default; `EYRIE_MAX_DEADLINE_MS`"),
         ("default_deadline_ms", json!(state::DEFAULT_DEADLINE_MS), "deadline of `POST /v1/plan` without one"),
         ("max_waypoints", json!(limits::MAX_WAYPOINTS), "`waypoints`"),

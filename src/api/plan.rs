@@ -40,7 +40,11 @@ impl Drop for CancelOnDrop {
 }
 
 /// Runs `execute` on the calling worker thread and records its duration.
-pub fn timed_execute(metrics: &Metrics, request: &PlanRequest, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+pub fn timed_execute(
+    metrics: &Metrics,
+    request: &PlanRequest,
+    control: &mut RunControl<'_>,
+) -> Result<PlanResult, PlanError> {
     let started = Instant::now();
     let outcome = execute(request, control);
     metrics.observe_plan_seconds(started.elapsed().as_secs_f64());
@@ -49,7 +53,11 @@ pub fn timed_execute(metrics: &Metrics, request: &PlanRequest, control: &mut Run
 
 /// Plans `request` on the pool within `deadline_ms` from now. The outer error is the
 /// service's (overloaded, worker panicked, deadline passed); the inner one the planner's.
-pub async fn plan_on_pool(state: &AppState, mut request: PlanRequest, deadline_ms: u64) -> Result<PlanResult, ApiError> {
+pub async fn plan_on_pool(
+    state: &AppState,
+    mut request: PlanRequest,
+    deadline_ms: u64,
+) -> Result<PlanResult, ApiError> {
     let deadline = Instant::now() + Duration::from_millis(deadline_ms);
     let cancel = Arc::new(AtomicBool::new(false));
     let _cancel_on_drop = CancelOnDrop(cancel.clone());
@@ -90,7 +98,10 @@ pub async fn plan_on_pool(state: &AppState, mut request: PlanRequest, deadline_m
         (status = 500, description = "`INTERNAL`", body = ErrorBody),
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
         (status = 504, description = "`TIMED_OUT`: the deadline passed", body = ErrorBody)))]
-pub async fn plan(State(state): State<AppState>, ApiJson(request): ApiJson<PlanRequest>) -> Result<Json<PlanResult>, ApiError> {
+pub async fn plan(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<PlanRequest>,
+) -> Result<Json<PlanResult>, ApiError> {
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
     plan_on_pool(&state, request, deadline_ms).await.map(Json)
 }
@@ -159,7 +170,10 @@ async fn batch_item(state: &AppState, index: usize, value: serde_json::Value) ->
         (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
         (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`: no `requests`, or more than 32", body = ErrorBody)))]
-pub async fn batch(State(state): State<AppState>, ApiJson(batch): ApiJson<BatchRequest>) -> Result<Json<BatchResponse>, ApiError> {
+pub async fn batch(
+    State(state): State<AppState>,
+    ApiJson(batch): ApiJson<BatchRequest>,
+) -> Result<Json<BatchResponse>, ApiError> {
     let n = batch.requests.len();
     if n == 0 || n > MAX_BATCH {
         return Err(ApiError::invalid("requests", format!("must hold 1 to {MAX_BATCH} plan requests, got {n}")));

@@ -49,7 +49,10 @@ pub struct PlotParams {
 
 /// `404 NOT_FOUND` for a figure the job does not have, with the reason in `details`.
 fn missing(message: String, reason: &str) -> ApiError {
-    ApiError::new(ErrorDetail { details: Some(json!({ "reason": reason })), ..ErrorDetail::new(ErrorCode::NotFound, message) })
+    ApiError::new(ErrorDetail {
+        details: Some(json!({ "reason": reason })),
+        ..ErrorDetail::new(ErrorCode::NotFound, message)
+    })
 }
 
 /// The SVG of `figure` for a plan result.
@@ -104,9 +107,7 @@ pub async fn figure(
 ) -> Result<Response, ApiError> {
     let id = job_id(&raw)?;
     let Some(figure) = Figure::parse(&file) else {
-        return Err(ApiError::not_found(format!(
-            "no figure `{file}`: choose convergence.svg, path.svg or joints.svg"
-        )));
+        return Err(ApiError::not_found(format!("no figure `{file}`: choose convergence.svg, path.svg or joints.svg")));
     };
     let job = state.store().get(id).ok_or_else(|| ApiError::not_found(format!("no job with id `{id}`")))?;
     let Some(output) = &job.result else {
@@ -120,6 +121,7 @@ pub async fn figure(
     };
     let svg = match output {
         JobOutput::Plan(result) => plan_figure(result, figure)?,
+        JobOutput::Benchmark(_) => return Err(missing(format!("job `{id}` is a benchmark, not a plan"), "NOT_A_PLAN")),
     };
     let _ = params.scenario;
     Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())

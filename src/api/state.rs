@@ -112,6 +112,15 @@ impl AppState {
         }
     }
 
+    /// Runs `f` on the worker pool (CPU work never runs on the async runtime) and awaits it;
+    /// a full pool is `OVERLOADED`, a panic `INTERNAL`. Dropping the future raises the flag.
+    pub async fn on_pool<T: Send + 'static>(&self, f: impl FnOnce() -> T + Send + 'static) -> Result<T, ApiError> {
+        let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let _cancel_on_drop = super::plan::CancelOnDrop(cancel.clone());
+        let answer = self.jobs.run_sync(cancel, f)?;
+        answer.await.map_err(|_| ApiError::internal("a pool task panicked"))
+    }
+
     /// The job store.
     pub fn store(&self) -> &Arc<dyn JobStore> {
         self.jobs.store()

@@ -49,6 +49,9 @@ pub struct BenchArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = BenchFormat::Markdown)]
     pub format: BenchFormat,
+    /// Also write the convergence figure(s) as SVG into this folder (created when missing).
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<std::path::PathBuf>,
 }
 
 fn parse_algorithm(name: &str) -> Result<Algorithm, String> {
@@ -94,6 +97,12 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         Ok(report) => report,
         Err(e) => return super::fail(&e.to_string()),
     };
+    if let Some(dir) = &args.plots {
+        match crate::plots::write_bench_plots(dir, &report) {
+            Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
+            Err(e) => return super::fail(&e.to_string()),
+        }
+    }
     match args.format {
         BenchFormat::Markdown => print!("{}", report.to_markdown()),
         BenchFormat::Csv => print!("{}", report.to_csv()),

@@ -22,7 +22,8 @@ impl ArmArg {
     pub fn load(&self) -> Result<ArmSpec, String> {
         let Some(path) = &self.arm else { return Ok(ArmSpec::paper()) };
         let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let arm: ArmSpec = serde_json::from_str(&text).map_err(|e| format!("{}: not a valid arm: {e}", path.display()))?;
+        let arm: ArmSpec =
+            serde_json::from_str(&text).map_err(|e| format!("{}: not a valid arm: {e}", path.display()))?;
         arm.validate("arm").map_err(|e| e.to_string())?;
         Ok(arm)
     }

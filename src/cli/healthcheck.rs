@@ -55,9 +55,7 @@ pub fn url_for_bind(bind: &str) -> String {
 
 /// Splits `http://host:port/path` into (`host:port`, `/path`); the port defaults to 80.
 fn split_url(url: &str) -> Result<(String, String), String> {
-    let rest = url
-        .strip_prefix("http://")
-        .ok_or_else(|| "only http:// URLs are supported".to_owned())?;
+    let rest = url.strip_prefix("http://").ok_or_else(|| "only http:// URLs are supported".to_owned())?;
     let (authority, path) = match rest.find('/') {
         Some(i) => (&rest[..i], &rest[i..]),
         None => (rest, "/"),
@@ -76,10 +74,8 @@ fn split_url(url: &str) -> Result<(String, String), String> {
 /// GETs `url` and succeeds on status 200.
 fn check(url: &str, timeout: Duration) -> Result<(), String> {
     let (authority, path) = split_url(url)?;
-    let addrs: Vec<SocketAddr> = authority
-        .to_socket_addrs()
-        .map_err(|e| format!("cannot resolve {authority}: {e}"))?
-        .collect();
+    let addrs: Vec<SocketAddr> =
+        authority.to_socket_addrs().map_err(|e| format!("cannot resolve {authority}: {e}"))?.collect();
     let mut last_error = format!("{authority} resolves to no address");
     for addr in addrs {
         match TcpStream::connect_timeout(&addr, timeout) {
@@ -94,10 +90,10 @@ fn check(url: &str, timeout: Duration) -> Result<(), String> {
 fn get_status(mut stream: TcpStream, authority: &str, path: &str, timeout: Duration) -> Result<(), String> {
     stream.set_read_timeout(Some(timeout)).map_err(|e| e.to_string())?;
     stream.set_write_timeout(Some(timeout)).map_err(|e| e.to_string())?;
-    let request = format!("GET {path} HTTP/1.1\r\nHost: {authority}\r\nUser-Agent: eyrie-healthcheck\r\nConnection: close\r\n\r\n");
-    stream
-        .write_all(request.as_bytes())
-        .map_err(|e| format!("cannot send the request: {e}"))?;
+    let request = format!(
+        "GET {path} HTTP/1.1\r\nHost: {authority}\r\nUser-Agent: eyrie-healthcheck\r\nConnection: close\r\n\r\n"
+    );
+    stream.write_all(request.as_bytes()).map_err(|e| format!("cannot send the request: {e}"))?;
     let mut answer = Vec::new();
     let read = stream.take(MAX_ANSWER_BYTES).read_to_end(&mut answer);
     if answer.is_empty() {

@@ -135,7 +135,8 @@ async fn drain(state: &AppState, grace: Duration) -> bool {
 
 async fn serve(args: ServeArgs) -> Result<(), String> {
     let config = args.config();
-    let listener = tokio::net::TcpListener::bind(args.bind).await.map_err(|e| format!("cannot bind {}: {e}", args.bind))?;
+    let listener =
+        tokio::net::TcpListener::bind(args.bind).await.map_err(|e| format!("cannot bind {}: {e}", args.bind))?;
     let local = listener.local_addr().map_err(|e| e.to_string())?;
     tracing::info!(addr = %local, workers = config.workers, queue = config.queue, auth = config.api_token.is_some(), "listening");
     let state = AppState::new(config);

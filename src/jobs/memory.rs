@@ -174,10 +174,7 @@ mod tests {
         assert!(store.get(second).is_some() && store.get(third).is_some());
         let store = MemoryStore::new(1, Duration::from_secs(3600));
         store.insert(JobView::queued(JobKind::Plan), Arc::default()).expect("room");
-        assert_eq!(
-            store.insert(JobView::queued(JobKind::Plan), Arc::default()),
-            Err(StoreError::Full { capacity: 1 })
-        );
+        assert_eq!(store.insert(JobView::queued(JobKind::Plan), Arc::default()), Err(StoreError::Full { capacity: 1 }));
     }
 
     #[test]

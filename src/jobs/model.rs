@@ -7,6 +7,7 @@ use uuid::Uuid;
 
 use crate::error_code::ErrorCode;
 use crate::plan::{PlanError, PlanResult};
+use crate::planning::bench::BenchReport;
 use crate::planning::optimizer::Progress;
 
 /// A job id: a random UUIDv4.
@@ -130,12 +131,9 @@ impl From<&PlanError> for ErrorDetail {
     fn from(e: &PlanError) -> Self {
         match e {
             PlanError::Internal(detail) => Self::internal(detail),
-            PlanError::InvalidRequest { message, .. } => Self {
-                code: e.code(),
-                message: message.clone(),
-                field: e.field().map(str::to_owned),
-                details: None,
-            },
+            PlanError::InvalidRequest { message, .. } => {
+                Self { code: e.code(), message: message.clone(), field: e.field().map(str::to_owned), details: None }
+            }
             _ => Self {
                 code: e.code(),
                 message: e.to_string(),
@@ -152,6 +150,8 @@ impl From<&PlanError> for ErrorDetail {
 pub enum JobOutput {
     /// A plan job's result.
     Plan(Box<PlanResult>),
+    /// A benchmark job's report (Table 2 and the convergence curves).
+    Benchmark(Box<BenchReport>),
 }
 
 /// Links to a job's resources.

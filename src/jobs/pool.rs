@@ -152,7 +152,8 @@ impl Drop for WorkerPool {
 }
 
 fn spawn_worker(shared: Arc<Shared>, index: usize) {
-    let spawned = std::thread::Builder::new().name(format!("eyrie-worker-{index}")).spawn(move || worker(&shared, index));
+    let spawned =
+        std::thread::Builder::new().name(format!("eyrie-worker-{index}")).spawn(move || worker(&shared, index));
     if let Err(e) = spawned {
         tracing::error!(error = %e, "could not start a worker thread");
     }

@@ -48,16 +48,23 @@ impl JobContext {
     /// Records an optimiser iteration as the job's progress, at most every
     /// [`PROGRESS_INTERVAL`] except the final iteration.
     pub fn report(&self, p: &Progress) {
+        self.record(p.iteration, p.iterations, p.best_fitness, p.evaluations);
+    }
+
+    /// Records progress in any unit of work (`done` of `total`: iterations, benchmark runs),
+    /// throttled like [`JobContext::report`]. A non-finite `best_fitness` is reported as `null`.
+    pub fn record(&self, done: usize, total: usize, best_fitness: f64, evaluations: u64) {
         let now = Instant::now();
         {
             let mut last = self.last_report.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-            let due = last.is_none_or(|t| now.duration_since(t) >= PROGRESS_INTERVAL) || p.iteration >= p.iterations;
+            let due = last.is_none_or(|t| now.duration_since(t) >= PROGRESS_INTERVAL) || done >= total;
             if !due {
                 return;
             }
             *last = Some(now);
         }
-        let progress = JobProgress::from_optimizer(p, self.started.elapsed().as_secs_f64() * 1e3);
+        let p = Progress { iteration: done, iterations: total, best_fitness, evaluations };
+        let progress = JobProgress::from_optimizer(&p, self.started.elapsed().as_secs_f64() * 1e3);
         self.store.update(self.id, &mut |v| {
             if v.status == JobStatus::Running {
                 v.progress = progress;
@@ -160,7 +167,9 @@ impl JobRunner {
             let outcome = work(&ctx);
             match outcome {
                 Ok(output) => finish(store.as_ref(), id, JobStatus::Succeeded, Some(output), None),
-                Err(e) if e.code == ErrorCode::Cancelled => finish(store.as_ref(), id, JobStatus::Cancelled, None, Some(e)),
+                Err(e) if e.code == ErrorCode::Cancelled => {
+                    finish(store.as_ref(), id, JobStatus::Cancelled, None, Some(e))
+                }
                 Err(e) => finish(store.as_ref(), id, JobStatus::Failed, None, Some(e)),
             }
             finisher.done = true;

@@ -63,7 +63,12 @@ impl IkResult {
 /// default numerical budget ([`NumericOptions::default`]). `seed` (rad, one per joint, within
 /// the limits) orders the solutions, picks θ6 at the wrist singularity and starts the
 /// numerical search. Errors name the field: `seed`, `target` or `method`.
-pub fn solve(arm: &ArmSpec, target: &Iso3, seed: Option<&[Real]>, method: IkMethod) -> Result<IkResult, KinematicsError> {
+pub fn solve(
+    arm: &ArmSpec,
+    target: &Iso3,
+    seed: Option<&[Real]>,
+    method: IkMethod,
+) -> Result<IkResult, KinematicsError> {
     solve_with(arm, target, seed, method, &NumericOptions::default())
 }
 
@@ -82,17 +87,23 @@ pub fn solve_with(
     if !finite {
         return Err(KinematicsError::field("target", "position and orientation must be finite"));
     }
-    let analytic = match method {
-        IkMethod::Numeric => None,
-        IkMethod::Auto => AnalyticIk::new(arm).ok(),
-        IkMethod::Analytic => Some(AnalyticIk::new(arm).map_err(|why| {
-            KinematicsError::field("method", format!("the closed form needs a UR-type arm: {why}"))
-        })?),
-    };
+    let analytic =
+        match method {
+            IkMethod::Numeric => None,
+            IkMethod::Auto => AnalyticIk::new(arm).ok(),
+            IkMethod::Analytic => Some(AnalyticIk::new(arm).map_err(|why| {
+                KinematicsError::field("method", format!("the closed form needs a UR-type arm: {why}"))
+            })?),
+        };
     Ok(match analytic {
         Some(solver) => {
             let out = solver.solve(target, seed);
-            IkResult { method: IkMethod::Analytic, solutions: out.solutions, singular: out.singular, unreachable: out.unreachable }
+            IkResult {
+                method: IkMethod::Analytic,
+                solutions: out.solutions,
+                singular: out.singular,
+                unreachable: out.unreachable,
+            }
         }
         None => {
             let out = NumericIk::new(arm).solve(target, seed, numeric);
@@ -126,7 +137,10 @@ mod tests {
     #[test]
     fn tool_transform_is_subtracted_first() {
         let mut arm = ArmSpec::paper();
-        arm.tool = Some(crate::kinematics::ToolTransform { position: [10.0, -5.0, 80.0], quaternion: [0.0, 0.0, 0.38268343236508984, 0.9238795325112867] });
+        arm.tool = Some(crate::kinematics::ToolTransform {
+            position: [10.0, -5.0, 80.0],
+            quaternion: [0.0, 0.0, 0.38268343236508984, 0.9238795325112867],
+        });
         let q = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];
         let target = tool_pose(&arm, &q);
         for method in [IkMethod::Analytic, IkMethod::Numeric] {

@@ -88,9 +88,8 @@ impl AnalyticIk {
                     None => break,
                 }
             }
-            let duplicate = solutions.iter().any(|s| {
-                s.joints.iter().zip(&joints).all(|(a, b)| (a - b).abs() < SAME_SOLUTION)
-            });
+            let duplicate =
+                solutions.iter().any(|s| s.joints.iter().zip(&joints).all(|(a, b)| (a - b).abs() < SAME_SOLUTION));
             if joints.len() == 6 && !duplicate {
                 solutions.push(IkSolution { joints, branch: Some(branch) });
             }
@@ -98,11 +97,8 @@ impl AnalyticIk {
         if let Some(seed) = seed {
             solutions.sort_by(|a, b| distance_squared(&a.joints, seed).total_cmp(&distance_squared(&b.joints, seed)));
         }
-        let unreachable = if solutions.is_empty() {
-            Some(raw.failure.unwrap_or_else(|| outside_limits(raw.count)))
-        } else {
-            None
-        };
+        let unreachable =
+            if solutions.is_empty() { Some(raw.failure.unwrap_or_else(|| outside_limits(raw.count))) } else { None };
         AnalyticOutcome { solutions, singular: raw.singular, unreachable }
     }
 
@@ -117,7 +113,8 @@ impl AnalyticIk {
             singular: false,
             failure: None,
         };
-        let (x6, y6, z6): (Vec3, Vec3, Vec3) = (f.rotation.column(0).into(), f.rotation.column(1).into(), f.rotation.column(2).into());
+        let (x6, y6, z6): (Vec3, Vec3, Vec3) =
+            (f.rotation.column(0).into(), f.rotation.column(1).into(), f.rotation.column(2).into());
         let p5 = f.origin - z6 * g.d6;
         let r = p5.x.hypot(p5.y);
         let (phi, spread) = if r > 1e-12 && (g.d4 / r).abs() <= 1.0 + SNAP {
@@ -217,7 +214,10 @@ impl AnalyticIk {
 fn inside_d4_cylinder(r: Real, d4: Real) -> Unreachable {
     Unreachable::new(
         UnreachableCode::WristInsideD4Cylinder,
-        format!("the wrist centre is {r:.3} mm from joint 1's axis, inside the d4 cylinder of radius {:.3} mm", d4.abs()),
+        format!(
+            "the wrist centre is {r:.3} mm from joint 1's axis, inside the d4 cylinder of radius {:.3} mm",
+            d4.abs()
+        ),
         json!({ "wrist_centre_radius_mm": r, "d4_mm": d4.abs() }),
     )
 }

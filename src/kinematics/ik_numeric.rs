@@ -236,7 +236,13 @@ impl NumericIk {
         }
     }
 
-    fn no_convergence(&self, attempts: usize, iterations: usize, best: (Real, Real), elapsed: Duration) -> NumericOutcome {
+    fn no_convergence(
+        &self,
+        attempts: usize,
+        iterations: usize,
+        best: (Real, Real),
+        elapsed: Duration,
+    ) -> NumericOutcome {
         let why = Unreachable::new(
             UnreachableCode::NoConvergence,
             format!(

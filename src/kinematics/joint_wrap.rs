@@ -30,9 +30,16 @@ pub fn fit_to_limits(q: &mut [Real], limits: &[JointLimit], reference: &[Real]) 
     true
 }
 
-/// The middle of every joint range (rad): the reference when no seed is given.
+/// The middle of every joint range (rad): the reference when no seed is given; 0 for an
+/// unbounded range.
 pub fn mid_range(limits: &[JointLimit]) -> Vec<Real> {
-    limits.iter().map(|l| 0.5 * (l.min + l.max)).collect()
+    limits
+        .iter()
+        .map(|l| {
+            let mid = 0.5 * (l.min + l.max);
+            if mid.is_finite() { mid } else { 0.0_f64.clamp(l.min, l.max) }
+        })
+        .collect()
 }
 
 /// Squared Euclidean distance between two joint vectors (rad²).

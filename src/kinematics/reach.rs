@@ -181,7 +181,11 @@ fn ur_reach(g: &UrGeometry, tool: &Vec3) -> Real {
         let mut h = h5;
         while h > 1e-12 {
             let moves = [(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)];
-            let step = moves.iter().filter(|m| free_wrist3 || m.1 == 0.0).map(|&(da, db)| (f(a + da, b + db), da, db)).max_by(|x, y| x.0.total_cmp(&y.0));
+            let step = moves
+                .iter()
+                .filter(|m| free_wrist3 || m.1 == 0.0)
+                .map(|&(da, db)| (f(a + da, b + db), da, db))
+                .max_by(|x, y| x.0.total_cmp(&y.0));
             match step {
                 Some((fv, da, db)) if fv > v => (v, a, b) = (fv, a + da, b + db),
                 _ => h *= 0.5,

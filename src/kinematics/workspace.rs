@@ -6,10 +6,10 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::KinematicsError;
 use super::arm::ArmSpec;
 use super::fk::DhChain;
 use super::reach::{ReachKind, ReachModel, ReachVerdict};
-use super::KinematicsError;
 use crate::limits::MAX_WORKSPACE_SAMPLES;
 use crate::math::{Real, Vec3};
 
@@ -53,7 +53,12 @@ pub struct WorkspaceReport {
 
 /// Sweeps `samples` configurations of a validated `arm` drawn with `StdRng::seed_from_u64(seed)`;
 /// `point` (mm) gets a reachability verdict. Same arguments, same report, bit for bit.
-pub fn sweep(arm: &ArmSpec, samples: usize, seed: u64, point: Option<[Real; 3]>) -> Result<WorkspaceReport, KinematicsError> {
+pub fn sweep(
+    arm: &ArmSpec,
+    samples: usize,
+    seed: u64,
+    point: Option<[Real; 3]>,
+) -> Result<WorkspaceReport, KinematicsError> {
     if samples == 0 || samples > MAX_WORKSPACE_SAMPLES {
         return Err(KinematicsError::field(
             "samples",

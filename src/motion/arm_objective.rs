@@ -23,7 +23,7 @@ pub const DEPTH_WEIGHT: Real = 100.0;
 /// Half-width (rad) of each waypoint's search box around the straight start–goal line.
 pub const SEARCH_HALF_WIDTH: Real = PI;
 /// Most coarse samples per straight joint motion.
-const MAX_SAMPLES_PER_EDGE: usize = 256;
+const MAX_SAMPLES_PER_EDGE: usize = 24;
 
 /// Joint-space waypoint search for one arm-mode problem; implements [`Objective`].
 #[derive(Debug, Clone)]
@@ -88,7 +88,7 @@ impl<'a> ArmObjective<'a> {
             waypoints,
             lower,
             upper,
-            step_mm: 40.0,
+            step_mm: 80.0,
             margin: 5.0,
         }
     }
@@ -127,7 +127,8 @@ impl<'a> ArmObjective<'a> {
                     score.length += p.distance(tool);
                 }
                 prev_tool = Some(tool);
-                score.penetration += clear.capsule.iter().chain(&clear.pair).map(|c| (self.margin - c).max(0.0)).sum::<Real>();
+                score.penetration +=
+                    clear.capsule.iter().chain(&clear.pair).map(|c| (self.margin - c).max(0.0)).sum::<Real>();
             }
         }
         score
@@ -149,6 +150,19 @@ impl Objective for ArmObjective<'_> {
 
     fn value(&self, x: &[Real]) -> Real {
         self.score_path(&self.path(x)).value()
+    }
+
+    /// Forward differences: `dim + 1` evaluations instead of the default's `2·dim + 1`.
+    fn value_and_gradient(&self, x: &[Real], grad: &mut [Real]) -> Real {
+        let f0 = self.value(x);
+        let mut probe = x.to_vec();
+        for i in 0..x.len() {
+            let h = 1e-6 * (1.0 + x[i].abs());
+            probe[i] = x[i] + h;
+            grad[i] = (self.value(&probe) - f0) / h;
+            probe[i] = x[i];
+        }
+        f0
     }
 }
 

@@ -130,12 +130,19 @@ pub fn plan_arm(
         let path = objective.path(&outcome.best);
         let tc = Instant::now();
         let cert = certify_path(model, &bound, &path);
-        eprintln!("DBG attempt {attempt} best {:.1} evals {} cert {:?} in {:?}", outcome.best_value, outcome.evaluations, cert, tc.elapsed());
+        eprintln!(
+            "DBG attempt {attempt} best {:.1} evals {} cert {:?} in {:?}",
+            outcome.best_value,
+            outcome.evaluations,
+            cert,
+            tc.elapsed()
+        );
         match cert {
             Ok(clearance) => {
                 let joints = if settings.refine { shortcut(model, &bound, &path) } else { path.clone() };
                 let min_clearance = if settings.refine {
-                    certify_path(model, &bound, &joints).map_err(|_| PlanError::Internal("shortcut lost its certificate".into()))?
+                    certify_path(model, &bound, &joints)
+                        .map_err(|_| PlanError::Internal("shortcut lost its certificate".into()))?
                 } else {
                     clearance
                 };

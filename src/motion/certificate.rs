@@ -56,9 +56,7 @@ impl MotionBound {
             })
             .collect();
         let per_segment = (0..lengths.len())
-            .map(|s| {
-                first_moved.iter().map(|&f| if s >= f { lengths[f..=s].iter().sum() } else { 0.0 }).collect()
-            })
+            .map(|s| first_moved.iter().map(|&f| if s >= f { lengths[f..=s].iter().sum() } else { 0.0 }).collect())
             .collect();
         Self { per_segment, first_moved }
     }
@@ -135,7 +133,13 @@ pub struct Scratch {
 }
 
 /// Certifies the straight joint motion `qa → qb` (rad) against `model`, by the bound above.
-pub fn certify_edge(model: &CollisionModel, bound: &MotionBound, qa: &[Real], qb: &[Real], s: &mut Scratch) -> EdgeCheck {
+pub fn certify_edge(
+    model: &CollisionModel,
+    bound: &MotionBound,
+    qa: &[Real],
+    qb: &[Real],
+    s: &mut Scratch,
+) -> EdgeCheck {
     let dq: Vec<Real> = qa.iter().zip(qb).map(|(a, b)| b - a).collect();
     let capsule_m: Vec<Real> = model.capsules().iter().map(|c| bound.segment_movement(c.segment, &dq)).collect();
     let pair_m: Vec<Real> = model
@@ -190,7 +194,11 @@ pub fn certify_edge(model: &CollisionModel, bound: &MotionBound, qa: &[Real], qb
 
 /// Certifies the joint polyline `path` edge by edge; the first failing edge's index and result,
 /// or the smallest sampled clearance over the whole path (mm).
-pub fn certify_path(model: &CollisionModel, bound: &MotionBound, path: &[Vec<Real>]) -> Result<Real, (usize, EdgeCheck)> {
+pub fn certify_path(
+    model: &CollisionModel,
+    bound: &MotionBound,
+    path: &[Vec<Real>],
+) -> Result<Real, (usize, EdgeCheck)> {
     let mut scratch = Scratch::default();
     let mut min = Real::INFINITY;
     for (i, w) in path.windows(2).enumerate() {

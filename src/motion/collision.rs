@@ -97,9 +97,15 @@ impl Clearances {
 
 impl CollisionModel {
     /// Builds the model for `arm` among `spheres`, keeping `clearance` (mm) from every sphere.
-    /// Non-adjacent capsule pairs are checked for self-collision unless the capsules between
-    /// them are together no longer than two radii (then they touch around the joint anyway).
+    /// Self-collision is off; see [`Self::with_self_collision`].
     pub fn new(arm: &ArmSpec, spheres: &[Sphere], clearance: Real) -> Self {
+        Self::with_self_collision(arm, spheres, clearance, false)
+    }
+
+    /// As [`Self::new`], and with `self_collision` also non-adjacent capsule pairs, except those
+    /// whose capsules in between are together no longer than two radii (they touch around the
+    /// joints anyway).
+    pub fn with_self_collision(arm: &ArmSpec, spheres: &[Sphere], clearance: Real, self_collision: bool) -> Self {
         let rows: Vec<Row> = arm
             .dh
             .iter()
@@ -124,7 +130,7 @@ impl CollisionModel {
             .map(|(segment, &length)| CapsuleSpec { segment, length })
             .collect();
         let mut self_pairs = Vec::new();
-        for i in 0..capsules.len() {
+        for i in 0..if self_collision { capsules.len() } else { 0 } {
             for j in i + 2..capsules.len() {
                 let between: Real = capsules[i + 1..j].iter().map(|c| c.length).sum();
                 if between > 2.0 * arm.link_radius {
@@ -260,7 +266,8 @@ mod tests {
     #[test]
     fn polyline_matches_kinematics() {
         let mut arm = ArmSpec::paper();
-        arm.tool = Some(crate::kinematics::ToolTransform { position: [10.0, -20.0, 50.0], quaternion: [0.0, 0.0, 0.0, 1.0] });
+        arm.tool =
+            Some(crate::kinematics::ToolTransform { position: [10.0, -20.0, 50.0], quaternion: [0.0, 0.0, 0.0, 1.0] });
         for convention in [DhConvention::Standard, DhConvention::Modified] {
             arm.convention = convention;
             let model = CollisionModel::new(&arm, &[], 0.0);

@@ -65,7 +65,9 @@ pub struct TimedPath {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TimingError {
     /// A limit vector has the wrong length or a non-positive entry.
-    #[error("joint {joint}: velocity limit {velocity} rad/s and acceleration limit {acceleration} rad/s² must be positive")]
+    #[error(
+        "joint {joint}: velocity limit {velocity} rad/s and acceleration limit {acceleration} rad/s² must be positive"
+    )]
     BadLimit {
         /// Joint index.
         joint: usize,
@@ -106,7 +108,11 @@ pub fn time_path(
         if !speed.is_finite() || !acc.is_finite() {
             continue; // a zero-length motion takes no time
         }
-        let (ta, tc) = if speed * speed / acc >= 1.0 { ((1.0 / acc).sqrt(), 0.0) } else { (speed / acc, 1.0 / speed - speed / acc) };
+        let (ta, tc) = if speed * speed / acc >= 1.0 {
+            ((1.0 / acc).sqrt(), 0.0)
+        } else {
+            (speed / acc, 1.0 / speed - speed / acc)
+        };
         let piece = Piece { start: w[0].clone(), delta, t0, ta, tc, acc };
         t0 += piece.duration();
         pieces.push(piece);

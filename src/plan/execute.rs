@@ -38,8 +38,13 @@ fn plan_arm_mode(
 
 /// The point problem of a validated request.
 pub fn point_problem(request: &PlanRequest, valid: &Validated) -> PointProblem {
-    let problem =
-        PointProblem::new(valid.start_point, valid.goal_point, valid.obstacles.clone(), request.clearance, request.waypoints);
+    let problem = PointProblem::new(
+        valid.start_point,
+        valid.goal_point,
+        valid.obstacles.clone(),
+        request.clearance,
+        request.waypoints,
+    );
     match valid.bounds {
         Some(b) => problem.with_bounds(b.min, b.max),
         None => problem,
@@ -92,10 +97,7 @@ fn plan_point_mode(
     let path = optimizer_path.clone();
     if !path.collision_free {
         return Err(PlanError::PlanningFailed {
-            message: format!(
-                "the best path found comes {:.3} mm too close to a sphere",
-                -path.min_clearance
-            ),
+            message: format!("the best path found comes {:.3} mm too close to a sphere", -path.min_clearance),
             details: serde_json::json!({
                 "min_clearance_mm": path.min_clearance,
                 "length_mm": path.length,

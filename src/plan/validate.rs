@@ -6,8 +6,7 @@ use crate::geometry::Sphere;
 use crate::kinematics::ArmSpec;
 use crate::kinematics::fk::tool_pose;
 use crate::limits::{
-    MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_OBSTACLES, MAX_POPULATION, MAX_WAYPOINTS,
-    MIN_DT,
+    MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_OBSTACLES, MAX_POPULATION, MAX_WAYPOINTS, MIN_DT,
 };
 use crate::math::Real;
 use crate::scenarios;
@@ -170,7 +169,10 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     check_obstacles(&obstacles)?;
     let clearance = request.clearance;
     if !clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&clearance) {
-        return Err(PlanError::invalid("clearance", format!("must be between 0 and {MAX_COORDINATE_MM} mm, got {clearance}")));
+        return Err(PlanError::invalid(
+            "clearance",
+            format!("must be between 0 and {MAX_COORDINATE_MM} mm, got {clearance}"),
+        ));
     }
     if let Some(b) = &request.bounds {
         check_bounds(b)?;

@@ -23,8 +23,18 @@ pub struct ParameterError {
 }
 
 /// Checks `low <= value <= high` (finite), naming the parameter when it fails.
-pub fn check_range(name: &'static str, value: Real, low: Real, high: Real, range: &'static str) -> Result<Real, ParameterError> {
-    if value.is_finite() && value >= low && value <= high { Ok(value) } else { Err(ParameterError { name, value, range }) }
+pub fn check_range(
+    name: &'static str,
+    value: Real,
+    low: Real,
+    high: Real,
+    range: &'static str,
+) -> Result<Real, ParameterError> {
+    if value.is_finite() && value >= low && value <= high {
+        Ok(value)
+    } else {
+        Err(ParameterError { name, value, range })
+    }
 }
 
 /// One optimiser run's bookkeeping: counts evaluations against `Budget::max_evaluations`, keeps
@@ -48,7 +58,17 @@ impl<'a, 'c> BudgetedRun<'a, 'c> {
         let cap = budget.max_evaluations.unwrap_or(u64::MAX).max(1);
         let best = objective.lower().to_vec();
         let curve = Vec::with_capacity(budget.iterations);
-        Self { objective, budget, control, cap, evaluations: 0, refused: false, best, best_value: Real::INFINITY, curve }
+        Self {
+            objective,
+            budget,
+            control,
+            cap,
+            evaluations: 0,
+            refused: false,
+            best,
+            best_value: Real::INFINITY,
+            curve,
+        }
     }
 
     /// The population size the run uses (at least 1).

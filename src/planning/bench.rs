@@ -138,7 +138,10 @@ impl BenchSpec {
             }
         }
         if !(1..=limits::MAX_BENCH_RUNS).contains(&self.runs) {
-            return Err(PlanError::invalid("runs", format!("must be between 1 and {}, got {}", limits::MAX_BENCH_RUNS, self.runs)));
+            return Err(PlanError::invalid(
+                "runs",
+                format!("must be between 1 and {}, got {}", limits::MAX_BENCH_RUNS, self.runs),
+            ));
         }
         check_budget(&bench_request(&self.scenarios[0], self))?;
         Ok(())
@@ -195,9 +198,15 @@ pub fn run_bench(
     progress: &(dyn Fn(BenchProgress) + Sync),
 ) -> Result<BenchReport, PlanError> {
     spec.validate()?;
-    let problems = spec.scenarios.iter().enumerate().map(|(i, name)| bench_problem(i, name, spec)).collect::<Result<Vec<_>, _>>()?;
+    let problems = spec
+        .scenarios
+        .iter()
+        .enumerate()
+        .map(|(i, name)| bench_problem(i, name, spec))
+        .collect::<Result<Vec<_>, _>>()?;
     let optimizers = spec.algorithms.iter().map(|&a| registry::optimizer(a)).collect::<Result<Vec<_>, _>>()?;
-    let budget = Budget { max_evaluations: Some(spec.evaluations_per_run()), ..Budget::new(spec.population, spec.iterations) };
+    let budget =
+        Budget { max_evaluations: Some(spec.evaluations_per_run()), ..Budget::new(spec.population, spec.iterations) };
     let total = spec.total_runs();
     let completed = AtomicUsize::new(0);
     let records: Vec<Option<RunRecord>> = (0..total)

@@ -27,7 +27,10 @@ pub fn bench_problem(index: usize, scenario: &str, spec: &BenchSpec) -> Result<P
     let preset = crate::scenarios::find(scenario)
         .ok_or_else(|| PlanError::invalid(&field, format!("unknown scenario `{scenario}`")))?;
     if preset.mode != Mode::Point {
-        return Err(PlanError::invalid(&field, format!("`{scenario}` is a whole-arm scenario; the bench needs a point one")));
+        return Err(PlanError::invalid(
+            &field,
+            format!("`{scenario}` is a whole-arm scenario; the bench needs a point one"),
+        ));
     }
     let request = bench_request(scenario, spec);
     let valid = validate(&request).map_err(|e| PlanError::invalid(&field, e.to_string()))?;

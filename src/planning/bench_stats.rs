@@ -62,7 +62,13 @@ mod tests {
     use super::*;
 
     fn record(fitness: Real, collision_free: bool, curve: Vec<Real>) -> RunRecord {
-        RunRecord { fitness, length: fitness / if collision_free { 1.0 } else { 101.0 }, collision_free, ms: 2.0, curve }
+        RunRecord {
+            fitness,
+            length: fitness / if collision_free { 1.0 } else { 101.0 },
+            collision_free,
+            ms: 2.0,
+            curve,
+        }
     }
 
     #[test]

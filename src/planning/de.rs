@@ -93,7 +93,13 @@ impl Optimizer for DifferentialEvolution {
         "de"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let mut run = BudgetedRun::new(objective, budget, control);
         let mut population = uniform_population(rng, objective, run.population());
         let mut values = run.evaluate_all(&population);

@@ -44,7 +44,11 @@ impl Ball {
     /// over the first `smoothing` mm, then linear (a Huber function), so it is C¹.
     #[inline]
     fn penalty(&self, u: Real) -> (Real, Real) {
-        if u < self.smoothing { (u * u / (2.0 * self.smoothing), u / self.smoothing) } else { (u - 0.5 * self.smoothing, 1.0) }
+        if u < self.smoothing {
+            (u * u / (2.0 * self.smoothing), u / self.smoothing)
+        } else {
+            (u - 0.5 * self.smoothing, 1.0)
+        }
     }
 }
 

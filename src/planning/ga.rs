@@ -85,7 +85,11 @@ fn sbx(a: Real, b: Real, lo: Real, hi: Real, eta: Real, rng: &mut StdRng) -> (Re
     let u = rng.random::<Real>();
     let spread = |beta: Real| {
         let alpha = 2.0 - beta.powf(-(eta + 1.0));
-        if u <= 1.0 / alpha { (u * alpha).powf(1.0 / (eta + 1.0)) } else { (1.0 / (2.0 - u * alpha)).powf(1.0 / (eta + 1.0)) }
+        if u <= 1.0 / alpha {
+            (u * alpha).powf(1.0 / (eta + 1.0))
+        } else {
+            (1.0 / (2.0 - u * alpha)).powf(1.0 / (eta + 1.0))
+        }
     };
     let beta_low = spread(1.0 + 2.0 * (y1 - lo) / (y2 - y1));
     let beta_high = spread(1.0 + 2.0 * (hi - y2) / (y2 - y1));
@@ -132,7 +136,13 @@ impl Optimizer for GeneticAlgorithm {
         "ga"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let mut run = BudgetedRun::new(objective, budget, control);
         let n = run.population();
         let mut population = uniform_population(rng, objective, n);

@@ -190,8 +190,12 @@ impl<'a, 'c> RunLoop<'a, 'c> {
     /// Records iteration `t`'s best value and reports it.
     pub fn finish_iteration(&mut self, t: usize, best: Real) {
         self.curve.push(best);
-        let progress =
-            Progress { iteration: t, iterations: self.budget.iterations, best_fitness: best, evaluations: self.evaluations };
+        let progress = Progress {
+            iteration: t,
+            iterations: self.budget.iterations,
+            best_fitness: best,
+            evaluations: self.evaluations,
+        };
         self.control.report(&progress);
     }
 
@@ -217,7 +221,13 @@ impl Optimizer for Geo {
         "geo"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let size = budget.population.max(1);
         let cap = budget.max_evaluations.unwrap_or(u64::MAX);
         let mut run = RunLoop::new(budget, control, cap);

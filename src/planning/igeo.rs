@@ -40,11 +40,21 @@ pub struct Igeo {
     pub stagnation_share: Real,
     /// Length of the first gradient step, as a share of the box diagonal (default 0.01).
     pub first_step_share: Real,
+    /// A memory this close to a local optimum the gradient step already reached, as a share of
+    /// the box diagonal, is not polished again (default 0.01).
+    pub basin_share: Real,
 }
 
 impl Default for Igeo {
     fn default() -> Self {
-        Self { gradient: true, cauchy: true, gradient_share: 0.1, stagnation_share: 0.05, first_step_share: 0.01 }
+        Self {
+            gradient: true,
+            cauchy: true,
+            gradient_share: 0.5,
+            stagnation_share: 0.05,
+            first_step_share: 0.01,
+            basin_share: 0.01,
+        }
     }
 }
 
@@ -65,12 +75,27 @@ struct Polisher {
     stage: Option<(usize, Bfgs)>,
     polished: Vec<bool>,
     first_step: Real,
+    /// Local optima the stage has converged to, and how close a start must be to count as
+    /// already explored (same unit as the decision variables).
+    optima: Vec<Vec<Real>>,
+    basin_radius: Real,
 }
 
 impl Polisher {
-    /// The best memory not yet polished, if any.
-    fn freshest(&self, flock: &Flock) -> Option<usize> {
-        (0..flock.size).filter(|&i| !self.polished[i]).min_by(|&a, &b| flock.f_mem[a].total_cmp(&flock.f_mem[b]))
+    /// The best memory not yet polished and not within `basin_radius` of a known local optimum
+    /// (those are marked polished on the way), if any.
+    fn freshest(&mut self, flock: &Flock) -> Option<usize> {
+        loop {
+            let i = (0..flock.size)
+                .filter(|&i| !self.polished[i])
+                .min_by(|&a, &b| flock.f_mem[a].total_cmp(&flock.f_mem[b]))?;
+            let m = flock.memory(i);
+            let r2 = self.basin_radius * self.basin_radius;
+            if !self.optima.iter().any(|o| o.iter().zip(m).map(|(a, b)| (a - b).powi(2)).sum::<Real>() < r2) {
+                return Some(i);
+            }
+            self.polished[i] = true;
+        }
     }
 
     /// Spends one evaluation on the gradient step; false when there was nothing to polish.
@@ -86,6 +111,11 @@ impl Polisher {
         };
         if switch {
             let Some(i) = fresh else { return false };
+            if let Some((_, b)) = &self.stage
+                && b.converged()
+            {
+                self.optima.push(b.point().to_vec());
+            }
             self.polished[i] = true;
             self.stage = Some((i, Bfgs::new(flock.memory(i), self.first_step)));
         }
@@ -107,7 +137,13 @@ impl Optimizer for Igeo {
         "igeo"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let size = budget.population.max(1);
         let iterations = budget.iterations;
         let cap = budget.max_evaluations.unwrap_or(u64::MAX).min(size as u64 * (iterations as u64 + 1));
@@ -119,8 +155,13 @@ impl Optimizer for Igeo {
         let gradient_slots =
             if self.gradient { ((self.gradient_share * size as Real).round() as usize).clamp(1, size) } else { 0 };
         let stagnation = ((self.stagnation_share * iterations as Real).round() as usize).max(3);
-        let mut polisher =
-            Polisher { stage: None, polished: vec![false; size], first_step: self.first_step_share * diagonal };
+        let mut polisher = Polisher {
+            stage: None,
+            polished: vec![false; size],
+            first_step: self.first_step_share * diagonal,
+            optima: Vec::new(),
+            basin_radius: self.basin_share * diagonal,
+        };
         let mut idle = vec![0usize; size];
         let mut perm = Vec::with_capacity(size);
         let mut hunting = vec![true; size];

@@ -2,13 +2,13 @@
 //! Section III and IV of the paper.
 
 pub mod algorithm;
-pub mod fitness;
 pub mod baseline;
 pub mod bench;
 pub mod bench_problem;
 pub mod bench_stats;
 pub mod bench_table;
 pub mod de;
+pub mod fitness;
 pub mod ga;
 pub mod geo;
 pub mod igeo;
@@ -16,9 +16,10 @@ pub mod optimizer;
 pub mod polish;
 pub mod problem;
 pub mod pso;
+pub mod refine;
 pub mod registry;
 pub mod sa;
 
 pub use algorithm::Algorithm;
-pub use problem::PointProblem;
 pub use optimizer::{Budget, Objective, Optimizer, Outcome, Progress, RunControl, StopReason};
+pub use problem::PointProblem;

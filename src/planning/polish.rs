@@ -102,7 +102,8 @@ impl Bfgs {
             // Minimiser of the quadratic through f, slope and ft, kept within [0.1, 0.5] α.
             let a = self.alpha;
             let curvature = ft - self.f - a * self.slope;
-            let guess = if ft.is_finite() && curvature > 0.0 { -self.slope * a * a / (2.0 * curvature) } else { 0.1 * a };
+            let guess =
+                if ft.is_finite() && curvature > 0.0 { -self.slope * a * a / (2.0 * curvature) } else { 0.1 * a };
             self.alpha = guess.clamp(0.1 * a, 0.5 * a);
             if self.alpha < MIN_STEP {
                 self.done = true;

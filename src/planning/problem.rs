@@ -34,16 +34,8 @@ impl PointProblem {
     pub fn new(start: P3, goal: P3, spheres: Vec<Sphere>, clearance: Real, waypoints: usize) -> Self {
         let (min, max) = Self::default_bounds(&start, &goal, &spheres, clearance);
         let balls = spheres.iter().map(|s| Ball::new(s, clearance)).collect();
-        let mut problem = Self {
-            start,
-            goal,
-            spheres,
-            balls,
-            clearance,
-            waypoints,
-            lower: Vec::new(),
-            upper: Vec::new(),
-        };
+        let mut problem =
+            Self { start, goal, spheres, balls, clearance, waypoints, lower: Vec::new(), upper: Vec::new() };
         problem.set_bounds(min, max);
         problem
     }

@@ -59,7 +59,13 @@ impl Optimizer for ParticleSwarm {
         "pso"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let (lower, upper) = (objective.lower(), objective.upper());
         let chi = self.chi();
         let mut run = BudgetedRun::new(objective, budget, control);

@@ -80,7 +80,13 @@ impl Optimizer for SimulatedAnnealing {
         "sa"
     }
 
-    fn run(&self, objective: &dyn Objective, budget: &Budget, rng: &mut StdRng, control: &mut RunControl<'_>) -> Outcome {
+    fn run(
+        &self,
+        objective: &dyn Objective,
+        budget: &Budget,
+        rng: &mut StdRng,
+        control: &mut RunControl<'_>,
+    ) -> Outcome {
         let mut run = BudgetedRun::new(objective, budget, control);
         let moves = run.population();
         let samples = uniform_population(rng, objective, moves);

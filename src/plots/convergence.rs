@@ -10,7 +10,7 @@ use crate::plan::PlanResult;
 use crate::planning::bench::BenchReport;
 
 /// Figure size (px).
-const SIZE: (u32, u32) = (1100, 680);
+const SIZE: (u32, u32) = (1100, 1000);
 /// Longest curve drawn point for point; longer ones are thinned to about this many points.
 pub const MAX_POINTS: usize = 4000;
 
@@ -73,29 +73,45 @@ pub fn convergence_svg(title: &str, curves: &[ConvergenceCurve]) -> Result<Strin
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let x = 0.0..(iterations as f64 + 1.0).max(2.0);
+    let tail_from = iterations / 4;
+    let tail: Vec<f64> = curves
+        .iter()
+        .flat_map(|c| {
+            let band = c.band.iter().flat_map(|(b, w)| b.iter().skip(tail_from).chain(w.iter().skip(tail_from)));
+            c.mean.iter().skip(tail_from).chain(band).copied()
+        })
+        .filter(|v| v.is_finite())
+        .collect();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
         root.fill(&WHITE)?;
+        let root = root.titled(title, style::bold(CAPTION))?;
+        let (full, zoom) = root.split_vertically(root.dim_in_pixel().1 * 3 / 5);
         if lo > 0.0 && hi / lo > 20.0 {
-            draw(&root, title, curves, x, (lo / 1.2..hi * 1.2).log_scale(), "best fitness (mm, log scale)")?;
+            draw(&full, curves, 0, x.clone(), (lo / 1.2..hi * 1.2).log_scale(), "best fitness (mm, log scale)", true)?;
         } else {
             let (y0, y1) = style::padded_range([lo, hi], 0.05).unwrap_or((lo - 1.0, hi + 1.0));
-            draw(&root, title, curves, x, y0..y1, "best fitness (mm)")?;
+            draw(&full, curves, 0, x.clone(), y0..y1, "best fitness (mm)", true)?;
         }
+        let (z0, z1) = style::padded_range(tail, 0.08).unwrap_or((lo, hi));
+        let zx = tail_from as f64..x.end;
+        draw(&zoom, curves, tail_from, zx, z0..z1, "best fitness (mm), last 3/4", false)?;
         root.present()?;
     }
     Ok(svg)
 }
 
-/// Draws the chart on `root` with fitness axis `y` described by `y_desc`.
+/// Draws the curves from index `from` on `root` with fitness axis `y` described by `y_desc`;
+/// the legend only when `legend`.
 fn draw<DB, Y>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
-    title: &str,
     curves: &[ConvergenceCurve],
+    from: usize,
     x: std::ops::Range<f64>,
     y: Y,
     y_desc: &str,
+    legend: bool,
 ) -> Result<(), PlotError>
 where
     DB: DrawingBackend,
@@ -103,12 +119,8 @@ where
     Y: AsRangedCoord<Value = f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, style::bold(CAPTION))
-        .margin(20)
-        .x_label_area_size(60)
-        .y_label_area_size(100)
-        .build_cartesian_2d(x, y)?;
+    let mut chart =
+        ChartBuilder::on(root).margin(20).x_label_area_size(60).y_label_area_size(100).build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
         .x_desc("iteration")
@@ -122,7 +134,8 @@ where
         .draw()?;
     for (i, curve) in curves.iter().enumerate() {
         let color = style::color(i);
-        let kept = style::kept_indices(curve.mean.len(), MAX_POINTS);
+        let kept: Vec<usize> =
+            style::kept_indices(curve.mean.len(), MAX_POINTS).into_iter().filter(|&i| i >= from).collect();
         if let Some((best, worst)) = &curve.band {
             let mut outline = points(best, &kept);
             outline.extend(points(worst, &kept).into_iter().rev());
@@ -130,13 +143,18 @@ where
                 chart.draw_series(std::iter::once(Polygon::new(outline, color.mix(0.15).filled())))?;
             }
         }
-        chart
-            .draw_series(LineSeries::new(points(&curve.mean, &kept), color.stroke_width(3)))?
-            .label(match curve.mean.last() {
-                Some(last) => format!("{}: final {last:.1} mm", curve.label),
-                None => curve.label.clone(),
-            })
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3)));
+        let line = chart.draw_series(LineSeries::new(points(&curve.mean, &kept), color.stroke_width(3)))?;
+        if !legend {
+            continue;
+        }
+        line.label(match curve.mean.last() {
+            Some(last) => format!("{}: final {last:.1} mm", curve.label),
+            None => curve.label.clone(),
+        })
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3)));
+    }
+    if !legend {
+        return Ok(());
     }
     chart
         .configure_series_labels()

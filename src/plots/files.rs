@@ -12,7 +12,8 @@ use crate::planning::bench::BenchReport;
 
 /// Writes `svg` to `dir/name`, creating `dir` when missing.
 fn write(dir: &Path, name: &str, svg: &str) -> Result<PathBuf, PlotError> {
-    let io = |path: &Path, e: std::io::Error| PlotError::Io { path: path.display().to_string(), message: e.to_string() };
+    let io =
+        |path: &Path, e: std::io::Error| PlotError::Io { path: path.display().to_string(), message: e.to_string() };
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let path = dir.join(name);
     std::fs::write(&path, svg).map_err(|e| io(&path, e))?;

@@ -76,8 +76,12 @@ pub fn joints_svg(trajectory: &Trajectory, arm: &ArmSpec) -> Result<String, Plot
         for (panel, q) in plots.split_evenly((3, 1)).iter().zip(quantities) {
             shared &= draw_panel(panel, q, trajectory, arm)?;
         }
-        let mut entries: Vec<(Swatch, String)> =
-            trajectory.joint_names.iter().enumerate().map(|(j, name)| (Swatch::Line(style::color(j), 3), name.clone())).collect();
+        let mut entries: Vec<(Swatch, String)> = trajectory
+            .joint_names
+            .iter()
+            .enumerate()
+            .map(|(j, name)| (Swatch::Line(style::color(j), 3), name.clone()))
+            .collect();
         let limit = if shared { "limits (dashed)" } else { "limits (dashed, joint colour)" };
         entries.push((Swatch::Dashed(if shared { style::GREY } else { BLACK }), limit.to_owned()));
         style::legend_strip(&legend, &entries)?;
@@ -99,8 +103,7 @@ where
 {
     let n = trajectory.joint_names.len();
     let kept = style::kept_indices(trajectory.points.len(), MAX_POINTS);
-    let samples: Vec<&crate::motion::TrajectoryPoint> =
-        kept.iter().filter_map(|&i| trajectory.points.get(i)).collect();
+    let samples: Vec<&crate::motion::TrajectoryPoint> = kept.iter().filter_map(|&i| trajectory.points.get(i)).collect();
     let limits: Vec<Option<(f64, f64)>> =
         (0..n).map(|j| q.limits(arm, j).filter(|(lo, hi)| lo.is_finite() && hi.is_finite())).collect();
     let values = samples.iter().flat_map(|p| (0..n).map(move |j| q.value(p, j)));
@@ -128,12 +131,7 @@ where
         }
         let color = if shared { style::GREY } else { style::color(j) };
         for level in [lo, hi] {
-            chart.draw_series(DashedLineSeries::new(
-                [(0.0, level), (t_end, level)],
-                10,
-                7,
-                color.stroke_width(2),
-            ))?;
+            chart.draw_series(DashedLineSeries::new([(0.0, level), (t_end, level)], 10, 7, color.stroke_width(2)))?;
         }
     }
     for j in 0..n {

@@ -41,23 +41,25 @@ struct Series<'a> {
     points: &'a [[f64; 3]],
 }
 
-/// The series of `result`, drawn bottom to top.
+/// The series of `result`, drawn bottom to top: the returned path wide and underneath, the
+/// optimiser's path thin and on top, so both stay visible where they coincide.
 fn series(result: &PlanResult) -> Vec<Series<'_>> {
+    let same = result.optimizer_path.points == result.path.points;
     let mut out = vec![Series {
-        name: format!("optimiser's path ({:.1} mm)", result.optimizer_path.length),
-        color: OPTIMISER,
-        width: 2,
-        points: &result.optimizer_path.points,
-    }];
-    if let Some(tool) = &result.tool_path {
-        out.push(Series { name: "tool path of the trajectory".to_owned(), color: FOLLOWED, width: 2, points: tool });
-    }
-    out.push(Series {
         name: format!("returned path ({:.1} mm)", result.path.length),
         color: RETURNED,
-        width: 4,
+        width: 6,
         points: &result.path.points,
-    });
+    }];
+    if let Some(tool) = &result.tool_path {
+        out.push(Series { name: "tool path of the trajectory".to_owned(), color: FOLLOWED, width: 3, points: tool });
+    }
+    let name = if same {
+        format!("optimiser's path ({:.1} mm, not refined: the same points)", result.optimizer_path.length)
+    } else {
+        format!("optimiser's path ({:.1} mm)", result.optimizer_path.length)
+    };
+    out.push(Series { name, color: OPTIMISER, width: 2, points: &result.optimizer_path.points });
     out
 }
 
@@ -69,7 +71,7 @@ pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotE
     };
     let verdict = if result.path.collision_free { "collision-free" } else { "COLLIDES" };
     let title = format!(
-        "{} path among {} sphere(s): {:.1} mm, {verdict}, clearance {:.1} mm",
+        "{} path among {} sphere(s): {:.1} mm, {verdict}, clearance {:.2} mm",
         result.algorithm.as_str().to_uppercase(),
         spheres.len(),
         result.path.length,

@@ -64,18 +64,23 @@ pub enum Swatch {
 
 /// Draws `entries` left to right, centred vertically, on a strip `area` outside the plots, so
 /// a legend never covers data.
-pub fn legend_strip<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[(Swatch, String)]) -> Result<(), PlotError>
+pub fn legend_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(Swatch, String)],
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
     let (w, h) = area.dim_in_pixel();
     let y = (h / 2) as i32;
     let text = font(LABEL).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    let widths: Vec<i32> = entries.iter().map(|(_, name)| 44 + text_width(name) + 28).collect();
+    let widths: Vec<i32> = entries.iter().map(|(_, name)| 44 + text_width(name) + 22).collect();
     let mut x = ((w as i32 - widths.iter().sum::<i32>()) / 2).max(10);
     for ((swatch, name), width) in entries.iter().zip(widths) {
         match *swatch {
-            Swatch::Line(c, stroke) => area.draw(&PathElement::new(vec![(x, y), (x + 36, y)], c.stroke_width(stroke)))?,
+            Swatch::Line(c, stroke) => {
+                area.draw(&PathElement::new(vec![(x, y), (x + 36, y)], c.stroke_width(stroke)))?
+            }
             Swatch::Dashed(c) => {
                 area.draw(&PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)))?;
                 area.draw(&PathElement::new(vec![(x + 22, y), (x + 36, y)], c.stroke_width(2)))?;
@@ -95,9 +100,9 @@ where
     Ok(())
 }
 
-/// Estimated width (px) of `text` at the [`LABEL`] size (sans-serif averages 0.55 em).
+/// Estimated width (px) of `text` at the [`LABEL`] size (sans-serif averages about 0.5 em).
 fn text_width(text: &str) -> i32 {
-    (text.chars().count() as f64 * LABEL * 0.55).ceil() as i32
+    (text.chars().count() as f64 * LABEL * 0.5).ceil() as i32
 }
 
 /// Tick labels without decimals, for mm and iteration axes.

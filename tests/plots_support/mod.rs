@@ -39,7 +39,10 @@ pub fn polylines(svg: &str) -> Vec<Polyline> {
 /// Every `<text>` of `svg`, in document order.
 pub fn texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("the figure is well-formed XML");
-    doc.descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or_default().trim().to_owned()).collect()
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or_default().trim().to_owned())
+        .collect()
 }
 
 /// Number of polylines stroked in `color` with exactly `n` points.
@@ -59,7 +62,10 @@ pub fn straight(a: [f64; 3], b: [f64; 3], n: usize) -> Vec<[f64; 3]> {
 
 /// Length of a polyline (mm), by hand.
 pub fn length(points: &[[f64; 3]]) -> f64 {
-    points.windows(2).map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt()).sum()
+    points
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt())
+        .sum()
 }
 
 /// A plan result with the given paths, convergence curve and trajectory.

@@ -1,0 +1,131 @@
+//! HTTP benchmarks over a real loopback socket: (1) throughput of the default paper request
+//! (`{"scenario": "paper/four"}`: IGEO, 50 × 200, 3 waypoints) against the ideal
+//! workers ÷ single-run time, and (2) the latency of `429 OVERLOADED` answers while every worker
+//! is busy and the queue is full (median from criterion, p99 printed). `cargo bench --bench http`.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use eyrie::api::{AppState, ServiceConfig};
+use eyrie::plan::PlanRequest;
+use eyrie::planning::RunControl;
+use serde_json::{Value, json};
+
+fn paper_request() -> Value {
+    json!({ "scenario": "paper/four" })
+}
+
+fn runtime() -> tokio::runtime::Runtime {
+    tokio::runtime::Builder::new_multi_thread().enable_all().build().expect("a runtime")
+}
+
+async fn serve(config: ServiceConfig) -> (String, AppState) {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.expect("a free port");
+    let base = format!("http://{}", listener.local_addr().expect("bound"));
+    let state = AppState::new(config);
+    let app = eyrie::app(state.clone());
+    tokio::spawn(async move { axum::serve(listener, app).await.expect("serves") });
+    (base, state)
+}
+
+/// Median wall-clock time (s) of one in-process plan of the paper request.
+fn single_run_seconds(request: &PlanRequest, runs: usize) -> f64 {
+    let mut times: Vec<f64> = (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            let result = eyrie::plan::execute::execute(request, &mut RunControl::none());
+            black_box(result.is_ok());
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[runs / 2]
+}
+
+/// Sends `n` plan requests, `concurrency` at a time; returns (plans per second, all 200).
+async fn throughput(client: &reqwest::Client, base: &str, n: usize, concurrency: usize) -> (f64, bool) {
+    let started = Instant::now();
+    let url = format!("{base}/v1/plan");
+    let oks = futures_util::future::join_all((0..concurrency).map(|worker| {
+        let (client, url) = (client.clone(), url.clone());
+        async move {
+            let mut ok = true;
+            for _ in (worker..n).step_by(concurrency) {
+                let response = client.post(&url).json(&paper_request()).send().await.expect("sent");
+                ok &= response.status() == 200;
+                black_box(response.bytes().await.expect("read"));
+            }
+            ok
+        }
+    }))
+    .await;
+    (n as f64 / started.elapsed().as_secs_f64(), oks.into_iter().all(|ok| ok))
+}
+
+fn http_throughput(c: &mut Criterion) {
+    let rt = runtime();
+    let workers = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let (base, _state) = rt.block_on(serve(ServiceConfig { workers, queue: 256, ..ServiceConfig::default() }));
+    let client = reqwest::Client::new();
+    let request: PlanRequest = serde_json::from_value(paper_request()).expect("valid request");
+    let single = single_run_seconds(&request, 21);
+    let ideal = workers as f64 / single;
+    let (measured, all_ok) = rt.block_on(throughput(&client, &base, 40 * workers, 2 * workers));
+    eprintln!(
+        "http/throughput: single run {:.2} ms, {workers} workers, ideal {ideal:.1} plans/s, measured {measured:.1} plans/s \
+         = {:.0}% of ideal (all 200: {all_ok})",
+        single * 1e3,
+        100.0 * measured / ideal
+    );
+    let mut group = c.benchmark_group("http");
+    group.sample_size(10).measurement_time(Duration::from_secs(10));
+    group.bench_function("single_run_in_process", |b| {
+        b.iter(|| eyrie::plan::execute::execute(black_box(&request), &mut RunControl::none()).is_ok())
+    });
+    group.bench_function(format!("plan_batch_of_{}_over_http", 4 * workers), |b| {
+        b.iter(|| rt.block_on(throughput(&client, &base, 4 * workers, 2 * workers)))
+    });
+    group.finish();
+}
+
+fn overload_latency(c: &mut Criterion) {
+    let rt = runtime();
+    let workers = 1;
+    let (base, state) = rt.block_on(serve(ServiceConfig { workers, queue: 0, ..ServiceConfig::default() }));
+    let client = reqwest::Client::new();
+    let long = json!({ "scenario": "paper/four", "population": 1000, "iterations": 5000 });
+    let job: Value = rt.block_on(async {
+        client.post(format!("{base}/v1/jobs")).json(&long).send().await.expect("sent").json().await.expect("JSON")
+    });
+    while state.jobs.pool().stats().busy < workers {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let url = format!("{base}/v1/plan");
+    let one = || async {
+        let t = Instant::now();
+        let response = client.post(&url).json(&paper_request()).send().await.expect("sent");
+        assert_eq!(response.status(), 429, "the pool is full");
+        black_box(response.bytes().await.expect("read"));
+        t.elapsed()
+    };
+    let mut samples: Vec<Duration> = rt.block_on(async {
+        let mut v = Vec::with_capacity(2000);
+        for _ in 0..2000 {
+            v.push(one().await);
+        }
+        v
+    });
+    samples.sort();
+    let pct = |p: f64| samples[((samples.len() as f64 * p) as usize).min(samples.len() - 1)].as_secs_f64() * 1e6;
+    eprintln!("http/overloaded_429: {} answers, p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs", samples.len(), pct(0.5), pct(0.99), pct(1.0));
+    let mut group = c.benchmark_group("http");
+    group.bench_function("overloaded_429", |b| b.iter(|| rt.block_on(one())));
+    group.finish();
+    if let Some(id) = job["id"].as_str() {
+        rt.block_on(async { drop(client.delete(format!("{base}/v1/jobs/{id}")).send().await) });
+    }
+}
+
+criterion_group!(benches, http_throughput, overload_latency);
+criterion_main!(benches);

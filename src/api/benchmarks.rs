@@ -1,0 +1,45 @@
+//! `POST /v1/benchmarks`: a Table 2 run (as `eyrie bench`) as a job.
+
+use axum::Router;
+use axum::extract::State;
+use axum::response::Response;
+use axum::routing::post;
+
+use super::AppState;
+use super::error::{ApiError, ErrorBody};
+use super::jobs::accepted;
+use super::json::ApiJson;
+use crate::jobs::{ErrorDetail, JobAccepted, JobKind, JobOutput, JobWork};
+use crate::planning::bench::{BenchProgress, BenchSpec, run_bench};
+
+/// Enqueues a benchmark; its progress counts finished runs, its result is a `BenchReport`.
+#[utoipa::path(post, path = "/v1/benchmarks", tag = "jobs", security(("bearer" = [])),
+    request_body = BenchSpec,
+    responses(
+        (status = 202, description = "Queued; follow `links`", body = JobAccepted,
+            headers(("Location" = String, description = "The job's URL"))),
+        (status = 400, description = "`INVALID_REQUEST`: not JSON", body = ErrorBody),
+        (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
+        (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
+        (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
+        (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED`; see `Retry-After`", body = ErrorBody,
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
+pub async fn submit(State(state): State<AppState>, ApiJson(spec): ApiJson<BenchSpec>) -> Result<Response, ApiError> {
+    spec.validate()?;
+    let work: JobWork = Box::new(move |ctx| {
+        let per_run = spec.evaluations_per_run();
+        let progress = |p: BenchProgress| ctx.record(p.completed, p.total, f64::NAN, per_run * p.completed as u64);
+        run_bench(&spec, Some(ctx.cancel_flag()), &progress)
+            .map(|report| JobOutput::Benchmark(Box::new(report)))
+            .map_err(|e| ErrorDetail::from(&e))
+    });
+    let view = state.jobs.submit(JobKind::Benchmark, work)?;
+    Ok(accepted(&view))
+}
+
+/// `POST /v1/benchmarks`.
+pub fn router() -> Router<AppState> {
+    Router::new().route("/v1/benchmarks", post(submit))
+}
