@@ -153,6 +153,20 @@ else
         '.error.code == "NOT_FOUND" and .error.details.reason == "NO_TRAJECTORY"'
 fi
 
+req POST /v1/benchmarks '{"scenarios": ["paper/one"], "algorithms": ["igeo", "de"], "runs": 2, "population": 10, "iterations": 20}'
+BENCH=$(jq -r '.id // empty' <<<"$BODY")
+for _ in $(seq 1 150); do
+    req GET "/v1/jobs/$BENCH"
+    case "$(jq -r .status <<<"$BODY")" in succeeded | failed | cancelled) break ;; esac
+    sleep 0.2
+done
+req GET "/v1/jobs/$BENCH/plots/convergence.svg"
+if [[ "$STATUS" == 200 && "$CTYPE" == image/svg+xml* && "$BODY" == *"IGEO (mean of 2 runs)"* ]]; then
+    ok "a benchmark job serves convergence.svg with every algorithm"
+else
+    fail "a benchmark job serves convergence.svg with every algorithm" "status $STATUS, type $CTYPE: ${BODY:0:200}"
+fi
+
 # --- kinematics -----------------------------------------------------------------------------
 # Known values of the paper's arm (standard D-H reading of Table 1), flange frame.
 req POST /v1/kinematics/fk '{"joints": [0, 0, 0, 0, 0, 0]}'

@@ -17,6 +17,7 @@ use crate::error_code::ErrorCode;
 use crate::jobs::{ErrorDetail, JobOutput, JobStatus};
 use crate::kinematics::ArmSpec;
 use crate::plan::PlanResult;
+use crate::planning::bench::BenchReport;
 use crate::plots;
 
 /// The figures a job can have.
@@ -78,6 +79,26 @@ fn plan_figure(result: &PlanResult, figure: Figure) -> Result<String, ApiError> 
     drawn.map_err(|e| ApiError::internal(&format!("plot: {e}")))
 }
 
+/// The convergence SVG of one scenario of a bench (`scenario`, or the first); benchmark jobs
+/// have no other figure.
+fn bench_figure(report: &BenchReport, figure: Figure, scenario: Option<&str>) -> Result<String, ApiError> {
+    if figure != Figure::Convergence {
+        return Err(missing("a benchmark job has only convergence.svg".to_owned(), "NOT_A_PLAN"));
+    }
+    let grouped = plots::bench_curves(report);
+    let chosen = match scenario {
+        Some(name) => grouped.iter().find(|(s, _)| s == name),
+        None => grouped.first(),
+    };
+    let Some((name, curves)) = chosen else {
+        let known: Vec<&str> = grouped.iter().map(|(s, _)| s.as_str()).collect();
+        let message =
+            format!("this benchmark has no scenario `{}`; it ran {}", scenario.unwrap_or(""), known.join(", "));
+        return Err(missing(message, "UNKNOWN_SCENARIO"));
+    };
+    plots::convergence_svg(&plots::bench_title(name), curves).map_err(|e| ApiError::internal(&format!("plot: {e}")))
+}
+
 /// An arm description used only for its limits when the plan's arm is not the paper's: no
 /// limits to draw, so every limit is infinite (and skipped by the figure's range).
 fn limitless(dof: usize) -> ArmSpec {
@@ -121,9 +142,8 @@ pub async fn figure(
     };
     let svg = match output {
         JobOutput::Plan(result) => plan_figure(result, figure)?,
-        JobOutput::Benchmark(_) => return Err(missing(format!("job `{id}` is a benchmark, not a plan"), "NOT_A_PLAN")),
+        JobOutput::Benchmark(report) => bench_figure(report, figure, params.scenario.as_deref())?,
     };
-    let _ = params.scenario;
     Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
 }
 
