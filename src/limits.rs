@@ -17,6 +17,9 @@ pub const MAX_WORKSPACE_SAMPLES: usize = 1_000_000;
 pub const MAX_BATCH: usize = 32;
 /// Most benchmark runs per scenario × algorithm cell.
 pub const MAX_BENCH_RUNS: usize = 100;
+/// Most objective evaluations one benchmark may spend in all (scenarios × algorithms × runs ×
+/// population × (iterations + 1)); the default Table 2 bench spends 7,236,000.
+pub const MAX_BENCH_EVALUATIONS: u64 = 50_000_000;
 /// Smallest trajectory sample period (s).
 pub const MIN_DT: f64 = 0.001;
 /// Largest trajectory sample period (s).

@@ -8,6 +8,7 @@
 # Environment (all optional):
 #   EYRIE_BIN            binary to start (default target/release/eyrie; built if missing)
 #   EYRIE_BASE_URL       fuzz this server instead of starting one
+#   EYRIE_API_TOKEN      bearer token of that server (default: fuzz-token, set on the one started here)
 #   EYRIE_VENV           virtualenv holding schemathesis (default .venv)
 #   FUZZ_MAX_EXAMPLES    examples per operation (default 25)
 #   FUZZ_MAX_SECONDS     time budget of the whole run (default 240)
@@ -25,6 +26,8 @@ if [ ! -x "$VENV/bin/schemathesis" ]; then
 fi
 
 BASE=${EYRIE_BASE_URL:-}
+# The server started here requires this token, so the fuzzer also checks the 401s.
+TOKEN=${EYRIE_API_TOKEN:-fuzz-token}
 SERVER_PID=
 cleanup() { if [ -n "$SERVER_PID" ]; then kill "$SERVER_PID" 2>/dev/null || true; wait "$SERVER_PID" 2>/dev/null || true; fi; }
 trap cleanup EXIT
@@ -36,7 +39,7 @@ if [ -z "$BASE" ]; then
   PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
   BASE="http://127.0.0.1:$PORT"
   # Short deadlines keep every fuzzed plan bounded; a huge budget then answers 504 TIMED_OUT.
-  EYRIE_BIND="127.0.0.1:$PORT" EYRIE_WORKERS=2 EYRIE_QUEUE=64 EYRIE_DEFAULT_DEADLINE_MS=2000 \
+  EYRIE_API_TOKEN="$TOKEN" EYRIE_BIND="127.0.0.1:$PORT" EYRIE_WORKERS=2 EYRIE_QUEUE=64 EYRIE_DEFAULT_DEADLINE_MS=2000 \
     EYRIE_MAX_DEADLINE_MS=5000 EYRIE_SHUTDOWN_GRACE_SECS=2 RUST_LOG=warn "$BIN" serve &
   SERVER_PID=$!
   for _ in $(seq 1 100); do
@@ -49,6 +52,8 @@ echo "fuzzing $BASE (max $MAX_EXAMPLES examples per operation, $MAX_SECONDS s)"
 PYTHONPATH="$ROOT/tests${PYTHONPATH:+:$PYTHONPATH}" SCHEMATHESIS_HOOKS=fuzz_hooks \
   timeout $((MAX_SECONDS + 120)) "$VENV/bin/schemathesis" run "$BASE/openapi.json" \
   --url "$BASE" \
+  --header "Authorization: Bearer $TOKEN" \
+  --max-response-time 25 \
   --checks all \
   --exclude-checks not_a_server_error,positive_data_acceptance,use_after_free,ensure_resource_availability,ignored_auth,object_level_authorization \
   --max-examples "$MAX_EXAMPLES" \

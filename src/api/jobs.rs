@@ -12,8 +12,8 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use futures_util::{Stream, StreamExt};
-use serde::Deserialize;
-use utoipa::IntoParams;
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
 use uuid::Uuid;
 
 use super::AppState;
@@ -149,6 +149,15 @@ pub async fn cancel(State(state): State<AppState>, Path(raw): Path<String>) -> R
     Ok((StatusCode::ACCEPTED, Json(JobView::clone(&view))).into_response())
 }
 
+/// One Server-Sent Event as a client parses it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+pub struct JobEvent {
+    /// `progress`, `succeeded`, `failed` or `cancelled`.
+    pub event: String,
+    /// The job (`JobView`) as JSON; without `result` in `progress` events.
+    pub data: String,
+}
+
 fn event_of(view: &JobView) -> Event {
     let (name, body) =
         if view.status.is_finished() { (view.status.as_str(), view.clone()) } else { ("progress", view.summary()) };
@@ -174,7 +183,8 @@ fn job_events(rx: tokio::sync::watch::Receiver<Arc<JobView>>) -> impl Stream<Ite
 #[utoipa::path(get, path = "/v1/jobs/{id}/events", tag = "jobs", security(("bearer" = [])),
     params(("id" = String, Path, description = "Job id (UUIDv4)")),
     responses(
-        (status = 200, description = "`text/event-stream`; each event's data is a `JobView`", content_type = "text/event-stream", body = String),
+        (status = 200, description = "`text/event-stream`: `progress` events, then `succeeded`, `failed` or `cancelled`; \
+            each event's `data` is a `JobView` as JSON", content_type = "text/event-stream", body = JobEvent),
         (status = 401, description = "`UNAUTHORIZED`", body = ErrorBody),
         (status = 404, description = "`NOT_FOUND`", body = ErrorBody)))]
 pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {

@@ -52,6 +52,9 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
 /// Parses `bytes` as `T`; a failure names the field, prefixed with `prefix` (e.g. `requests[2]`).
 /// Not JSON at all → 400; JSON of the wrong shape → 422.
 pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiError> {
+    if bytes.iter().find(|b| !b.is_ascii_whitespace()).is_some_and(|&b| b != b'{') {
+        return Err(not_an_object(prefix));
+    }
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value =
         serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))?;
@@ -61,7 +64,16 @@ pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiEr
 
 /// Converts `value` to `T`, naming the field at fault under `prefix`.
 pub fn from_value<T: DeserializeOwned>(value: serde_json::Value, prefix: &str) -> Result<T, ApiError> {
+    if !value.is_object() {
+        return Err(not_an_object(prefix));
+    }
     serde_path_to_error::deserialize(value).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))
+}
+
+/// Serde would read a struct from a JSON array too; the API takes objects only.
+fn not_an_object(prefix: &str) -> ApiError {
+    let detail = ErrorDetail::new(ErrorCode::InvalidRequest, "must be a JSON object");
+    ApiError::new(ErrorDetail { field: (!prefix.is_empty()).then(|| prefix.to_owned()), ..detail })
 }
 
 fn rejection(path: String, inner: &serde_json::Error, prefix: &str) -> ApiError {
@@ -99,6 +111,8 @@ mod tests {
         assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY);
         assert!(e.detail.message.contains("colour"), "{}", e.detail.message);
         assert!(e.detail.field.is_some_and(|f| f.starts_with("requests[3]")));
+        let e = parse::<PlanRequest>(b" [null, null]", "").expect_err("an array is not a request");
+        assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY);
     }
 
     #[test]

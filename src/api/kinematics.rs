@@ -172,7 +172,9 @@ pub struct IkRequest {
         (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
         (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`, or `NO_IK_SOLUTION` (with the reason's numbers in `details`)", body = ErrorBody),
-        (status = 429, description = "`OVERLOADED`", body = ErrorBody)))]
+        (status = 429, description = "`OVERLOADED`", body = ErrorBody),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
+        (status = 504, description = "`TIMED_OUT`: no worker was free before the default deadline", body = ErrorBody)))]
 pub async fn ik(State(state): State<AppState>, ApiJson(request): ApiJson<IkRequest>) -> Result<Json<IkResult>, ApiError> {
     let arm = request.arm.unwrap_or_default();
     arm.validate("arm").map_err(invalid)?;
@@ -220,7 +222,9 @@ pub struct WorkspaceRequest {
         (status = 413, description = "`PAYLOAD_TOO_LARGE`", body = ErrorBody),
         (status = 415, description = "`UNSUPPORTED_MEDIA_TYPE`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`", body = ErrorBody),
-        (status = 429, description = "`OVERLOADED`", body = ErrorBody)))]
+        (status = 429, description = "`OVERLOADED`", body = ErrorBody),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
+        (status = 504, description = "`TIMED_OUT`: not done before the default deadline", body = ErrorBody)))]
 pub async fn workspace(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<WorkspaceRequest>,

@@ -110,6 +110,14 @@ fn add_limits(doc: &mut Value) {
     for (field, key, value) in rows {
         set(doc, &format!("{plan}/{field}"), key, value);
     }
+    // Seeds are u64: the whole range is accepted, beyond int64's.
+    for schema in ["PlanRequest", "BenchSpec", "WorkspaceRequest"] {
+        let seed = format!("/components/schemas/{schema}/properties/seed");
+        set(doc, &seed, "format", json!("uint64"));
+        set(doc, &seed, "maximum", json!(u64::MAX));
+    }
+    // `details` is any JSON value, `null` included (serde_json::Value).
+    set(doc, "/components/schemas/Warning/properties", "details", json!({ "description": "The numbers, machine-readable (any JSON value)." }));
     set(doc, "/components/schemas/Sphere/properties/radius", "exclusiveMinimum", json!(0));
     set(doc, "/components/schemas/Sphere/properties/radius", "maximum", json!(limits::MAX_COORDINATE_MM));
     let mut text = String::from("\n\n## Limits\n\n| limit | value | bounds |\n| --- | --- | --- |\n");

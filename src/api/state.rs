@@ -113,12 +113,17 @@ impl AppState {
     }
 
     /// Runs `f` on the worker pool (CPU work never runs on the async runtime) and awaits it;
-    /// a full pool is `OVERLOADED`, a panic `INTERNAL`. Dropping the future raises the flag.
+    /// a full pool is `OVERLOADED`, a panic `INTERNAL`, no answer
+    /// within the default deadline `TIMED_OUT`. Dropping the future raises the flag.
     pub async fn on_pool<T: Send + 'static>(&self, f: impl FnOnce() -> T + Send + 'static) -> Result<T, ApiError> {
         let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
         let _cancel_on_drop = super::plan::CancelOnDrop(cancel.clone());
         let answer = self.jobs.run_sync(cancel, f)?;
-        answer.await.map_err(|_| ApiError::internal("a pool task panicked"))
+        let deadline_ms = self.config.default_deadline_ms.min(self.config.max_deadline_ms);
+        match tokio::time::timeout(Duration::from_millis(deadline_ms), answer).await {
+            Ok(done) => done.map_err(|_| ApiError::internal("a pool task panicked")),
+            Err(_) => Err(ApiError::timed_out(deadline_ms)),
+        }
     }
 
     /// The job store.

@@ -44,19 +44,39 @@ impl Frame {
     }
 }
 
+/// `sin_cos` of a twist, exact and without a libm call for the common 0 and ±π/2.
+#[inline]
+fn alpha_sin_cos(alpha: Real) -> (Real, Real) {
+    use std::f64::consts::FRAC_PI_2;
+    if alpha == 0.0 {
+        (0.0, 1.0)
+    } else if alpha == FRAC_PI_2 {
+        (1.0, 0.0)
+    } else if alpha == -FRAC_PI_2 {
+        (-1.0, 0.0)
+    } else {
+        alpha.sin_cos()
+    }
+}
+
 /// The transform of one D-H row at joint angle `q` (rad). Eq. (1) for the standard convention.
 #[inline]
 pub fn dh_transform(row: &DhJoint, convention: DhConvention, q: Real) -> Frame {
     let (st, ct) = (q + row.theta_offset).sin_cos();
-    let (sa, ca) = row.alpha.sin_cos();
+    link_transform(convention, row.a, row.d, (st, ct), alpha_sin_cos(row.alpha))
+}
+
+/// One D-H link from `a`, `d` (mm) and the sines and cosines of θ and α.
+#[inline]
+fn link_transform(convention: DhConvention, a: Real, d: Real, (st, ct): (Real, Real), (sa, ca): (Real, Real)) -> Frame {
     match convention {
         DhConvention::Standard => Frame {
             rotation: Mat3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca),
-            origin: Vec3::new(row.a * ct, row.a * st, row.d),
+            origin: Vec3::new(a * ct, a * st, d),
         },
         DhConvention::Modified => Frame {
             rotation: Mat3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
-            origin: Vec3::new(row.a, -sa * row.d, ca * row.d),
+            origin: Vec3::new(a, -sa * d, ca * d),
         },
     }
 }
@@ -85,7 +105,7 @@ impl DhChain {
             .dh
             .iter()
             .map(|r| {
-                let (sin_alpha, cos_alpha) = r.alpha.sin_cos();
+                let (sin_alpha, cos_alpha) = alpha_sin_cos(r.alpha);
                 PreparedRow { a: r.a, d: r.d, sin_alpha, cos_alpha, theta_offset: r.theta_offset }
             })
             .collect();
@@ -118,22 +138,27 @@ impl DhChain {
                 let origin = f.origin + x * r.a + r2 * r.d;
                 Frame { rotation: Mat3::from_columns(&[x, y, z]), origin }
             }
-            DhConvention::Modified => {
-                let (sa, ca) = (r.sin_alpha, r.cos_alpha);
-                let local = Frame {
-                    rotation: Mat3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
-                    origin: Vec3::new(r.a, -sa * r.d, ca * r.d),
-                };
-                f.then(&local)
-            }
+            DhConvention::Modified => f.then(&self.local(i, q)),
         }
+    }
+
+    /// Joint `i`'s own D-H transform at angle `q` (rad), eq. (1).
+    #[inline]
+    pub fn local(&self, i: usize, q: Real) -> Frame {
+        let r = &self.rows[i];
+        let (st, ct) = (q + r.theta_offset).sin_cos();
+        link_transform(self.convention, r.a, r.d, (st, ct), (r.sin_alpha, r.cos_alpha))
     }
 
     /// The flange frame for joint angles `q` (rad), in mm.
     #[inline]
     pub fn flange(&self, q: &[Real]) -> Frame {
-        let mut f = Frame::identity();
-        for (i, &qi) in q.iter().enumerate().take(self.rows.len()) {
+        let n = self.rows.len().min(q.len());
+        if n == 0 {
+            return Frame::identity();
+        }
+        let mut f = self.local(0, q[0]);
+        for (i, &qi) in q.iter().enumerate().take(n).skip(1) {
             f = self.step(&f, i, qi);
         }
         f
@@ -156,11 +181,7 @@ impl DhChain {
 /// The flange frame (joint n, no tool) for joint angles `q` (rad), as a [`Frame`] in mm.
 #[inline]
 pub fn flange_frame(arm: &ArmSpec, q: &[Real]) -> Frame {
-    let mut f = Frame::identity();
-    for (row, &qi) in arm.dh.iter().zip(q) {
-        f = f.then(&dh_transform(row, arm.convention, qi));
-    }
-    f
+    DhChain::new(arm).flange(q)
 }
 
 /// Flange pose for joint angles `q` (rad), in mm. Eq. (1)-(2) of the paper.
@@ -233,7 +254,12 @@ mod tests {
         let q = [0.3, -0.2, 0.5, 0.1, -0.7, 0.9];
         for convention in [DhConvention::Standard, DhConvention::Modified] {
             arm.convention = convention;
-            let (a, b) = (DhChain::new(&arm).flange(&q), flange_frame(&arm, &q));
+            let generic = arm
+                .dh
+                .iter()
+                .zip(&q)
+                .fold(Frame::identity(), |f, (row, &qi)| f.then(&dh_transform(row, convention, qi)));
+            let (a, b) = (DhChain::new(&arm).flange(&q), generic);
             assert!((a.origin - b.origin).norm() < 1e-9 && (a.rotation - b.rotation).norm() < 1e-12);
         }
     }

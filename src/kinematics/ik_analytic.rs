@@ -43,6 +43,7 @@ pub struct AnalyticIk {
     geometry: UrGeometry,
     tool_inverse: Frame,
     limits: Vec<JointLimit>,
+    mid_range: Vec<Real>,
 }
 
 /// The raw branches of one pose, before limits.
@@ -59,7 +60,7 @@ impl AnalyticIk {
     pub fn new(arm: &ArmSpec) -> Result<Self, String> {
         let geometry = UrGeometry::detect(arm)?;
         let tool_inverse = Frame::from_isometry(&arm.tool_isometry()).inverse();
-        Ok(Self { geometry, tool_inverse, limits: arm.joint_limits.clone() })
+        Ok(Self { geometry, tool_inverse, limits: arm.joint_limits.clone(), mid_range: mid_range(&arm.joint_limits) })
     }
 
     /// The arm's UR geometry.
@@ -77,7 +78,11 @@ impl AnalyticIk {
     /// Every solution for a flange pose (mm), as [`AnalyticIk::solve`].
     pub fn solve_flange(&self, flange: &Frame, seed: Option<&[Real]>) -> AnalyticOutcome {
         let seed = seed.filter(|s| s.len() == 6);
-        let reference = seed.map_or_else(|| mid_range(&self.limits), <[Real]>::to_vec);
+        let mut reference = [0.0; 6];
+        match seed {
+            Some(s) => reference.copy_from_slice(s),
+            None => reference.copy_from_slice(&self.mid_range),
+        }
         let raw = self.branches(flange, &reference);
         let mut solutions: Vec<IkSolution> = Vec::with_capacity(raw.count);
         for (q, branch) in raw.joints.iter().zip(raw.branches).take(raw.count) {
@@ -138,11 +143,17 @@ impl AnalyticIk {
             out.singular |= singular;
             for wrist in 0..2u8 {
                 let sign = if wrist == 0 { 1.0 } else { -1.0 };
-                let s5 = sign * s5_abs;
+                let norm5 = s5_abs.hypot(c5);
+                let (s5, c5) = (sign * s5_abs / norm5, c5 / norm5);
                 let t5 = s5.atan2(c5);
-                let (s5, c5) = t5.sin_cos();
-                let t6 = if singular { reference[5] + o[5] } else { (-sign * b).atan2(sign * a) };
-                let (s6, c6) = t6.sin_cos();
+                let (t6, s6, c6) = if singular {
+                    let t6 = reference[5] + o[5];
+                    let (s6, c6) = t6.sin_cos();
+                    (t6, s6, c6)
+                } else {
+                    let (s6, c6) = (-sign * b / s5_abs, sign * a / s5_abs);
+                    (s6.atan2(c6), s6, c6)
+                };
                 let z4 = -(x6 * s6 + y6 * c6);
                 let x4 = (x6 * c6 - y6 * s6) * c5 - z6 * s5;
                 let o4 = p5 - z4 * g.d5;
@@ -161,10 +172,10 @@ impl AnalyticIk {
                 }
                 let c3 = c3.clamp(-1.0, 1.0);
                 let s3_abs = (1.0 - c3 * c3).sqrt();
+                let (t3_abs, to_o4) = (s3_abs.atan2(c3), py.atan2(px));
                 for elbow in 0..2u8 {
-                    let s3 = if elbow == 0 { s3_abs } else { -s3_abs };
-                    let t3 = s3.atan2(c3);
-                    let t2 = py.atan2(px) - (g.a3 * s3).atan2(g.a2 + g.a3 * c3);
+                    let (s3, t3) = if elbow == 0 { (s3_abs, t3_abs) } else { (-s3_abs, -t3_abs) };
+                    let t2 = to_o4 - (g.a3 * s3).atan2(g.a2 + g.a3 * c3);
                     let t4 = t234 - t2 - t3;
                     let thetas = [t1, t2, t3, t4, t5, t6];
                     let k = out.count;

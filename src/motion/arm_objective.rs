@@ -1,8 +1,8 @@
 //! The arm-mode objective: joint-space waypoints between a fixed start and goal, scored by the
 //! tool path length (mm) plus a collision penalty over every link capsule.
 //!
-//! Each straight joint motion is sampled coarsely, so that no point of the arm moves more than
-//! [`ArmObjective::step_mm`] between samples (by the certificate's movement bound). At each
+//! Each straight joint motion is sampled coarsely: about one sample per
+//! [`ArmObjective::step_mm`] of the largest chord any polyline point travels (at most 16). At each
 //! sample the penalty adds [`DEPTH_WEIGHT`] per mm that any capsule comes closer than
 //! `margin` to a sphere (or to a non-adjacent capsule), and [`COLLISION_OFFSET`] once if any
 //! sample does. So a value below `COLLISION_OFFSET` means the coarse check found the path free;
@@ -23,7 +23,7 @@ pub const DEPTH_WEIGHT: Real = 100.0;
 /// Half-width (rad) of each waypoint's search box around the straight start–goal line.
 pub const SEARCH_HALF_WIDTH: Real = PI;
 /// Most coarse samples per straight joint motion.
-const MAX_SAMPLES_PER_EDGE: usize = 24;
+const MAX_SAMPLES_PER_EDGE: usize = 16;
 
 /// Joint-space waypoint search for one arm-mode problem; implements [`Objective`].
 #[derive(Debug, Clone)]
@@ -89,7 +89,7 @@ impl<'a> ArmObjective<'a> {
             lower,
             upper,
             step_mm: 80.0,
-            margin: 5.0,
+            margin: 10.0,
         }
     }
 
@@ -104,34 +104,89 @@ impl<'a> ArmObjective<'a> {
 
     /// Scores the joint polyline `path` (rad) by coarse sampling.
     pub fn score_path(&self, path: &[Vec<Real>]) -> Score {
-        let mut pts: Vec<Vector> = Vec::with_capacity(2 * self.model.dof() + 2);
-        let mut clear = Clearances::default();
-        let mut q = vec![0.0; self.start.len()];
-        let mut dq = vec![0.0; self.start.len()];
-        let mut score = Score { length: 0.0, penetration: 0.0 };
-        let mut prev_tool: Option<Vector> = None;
-        for (e, w) in path.windows(2).enumerate() {
-            for ((d, a), b) in dq.iter_mut().zip(&w[0]).zip(&w[1]) {
-                *d = b - a;
-            }
-            let steps = ((self.bound.max_movement(&dq) / self.step_mm).ceil() as usize).clamp(1, MAX_SAMPLES_PER_EDGE);
-            let first = if e == 0 { 0 } else { 1 };
-            for k in first..=steps {
-                let t = k as Real / steps as Real;
-                for ((qi, a), d) in q.iter_mut().zip(&w[0]).zip(&dq) {
-                    *qi = a + t * d;
-                }
-                self.model.clearances_into(&q, &mut pts, &mut clear);
-                let tool = pts[pts.len() - 1];
-                if let Some(p) = prev_tool {
-                    score.length += p.distance(tool);
-                }
-                prev_tool = Some(tool);
-                score.penetration +=
-                    clear.capsule.iter().chain(&clear.pair).map(|c| (self.margin - c).max(0.0)).sum::<Real>();
-            }
+        let mut buf = Buffers::new(self.start.len());
+        let mut score = self.config_penalty(&path[0], &mut buf);
+        for w in path.windows(2) {
+            score.add(self.score_edge(&w[0], &w[1], &mut buf));
         }
         score
+    }
+
+    /// Penetration at one configuration (no length).
+    fn config_penalty(&self, q: &[Real], buf: &mut Buffers) -> Score {
+        self.model.clearances_into(q, &mut buf.pts, &mut buf.clear);
+        Score { length: 0.0, penetration: self.penetration(&buf.clear) }
+    }
+
+    fn penetration(&self, c: &Clearances) -> Real {
+        c.capsule.iter().chain(&c.pair).map(|c| (self.margin - c).max(0.0)).sum()
+    }
+
+    /// One straight joint motion `a → b`: tool length over its samples and the penetration at
+    /// every sample but the first. The sample count comes from the largest chord any polyline
+    /// point travels, over `step_mm`.
+    fn score_edge(&self, a: &[Real], b: &[Real], buf: &mut Buffers) -> Score {
+        self.model.polyline_into(a, &mut buf.pts);
+        buf.first.clone_from(&buf.pts);
+        self.model.polyline_into(b, &mut buf.pts);
+        let chord = buf.first.iter().zip(&buf.pts).map(|(p, q)| p.distance(*q)).fold(0.0, Real::max);
+        let steps = ((chord / self.step_mm).ceil() as usize).clamp(1, MAX_SAMPLES_PER_EDGE);
+        let mut prev = buf.first[buf.first.len() - 1];
+        let mut score = Score { length: 0.0, penetration: 0.0 };
+        for k in 1..=steps {
+            let t = k as Real / steps as Real;
+            for ((qi, x), y) in buf.q.iter_mut().zip(a).zip(b) {
+                *qi = x + t * (y - x);
+            }
+            self.model.clearances_into(&buf.q, &mut buf.pts, &mut buf.clear);
+            let tool = buf.pts[buf.pts.len() - 1];
+            score.length += prev.distance(tool);
+            prev = tool;
+            score.penetration += self.penetration(&buf.clear);
+        }
+        score
+    }
+
+    /// The path point `i` of the decision vector `x`: 0 is the start, `waypoints + 1` the goal.
+    fn point<'x>(&'x self, x: &'x [Real], i: usize) -> &'x [Real] {
+        let n = self.start.len();
+        match i {
+            0 => &self.start,
+            i if i > self.waypoints => &self.goal,
+            i => &x[(i - 1) * n..i * n],
+        }
+    }
+
+    fn score_x(&self, x: &[Real], buf: &mut Buffers, edges: &mut Vec<Score>) -> Score {
+        edges.clear();
+        let mut total = self.config_penalty(&self.start, buf);
+        for i in 0..=self.waypoints {
+            let e = self.score_edge(self.point(x, i), self.point(x, i + 1), buf);
+            total.add(e);
+            edges.push(e);
+        }
+        total
+    }
+}
+
+/// Scratch space for one evaluation.
+struct Buffers {
+    pts: Vec<Vector>,
+    first: Vec<Vector>,
+    q: Vec<Real>,
+    clear: Clearances,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Self {
+        Self { pts: Vec::with_capacity(2 * n + 2), first: Vec::new(), q: vec![0.0; n], clear: Clearances::default() }
+    }
+}
+
+impl Score {
+    fn add(&mut self, other: Score) {
+        self.length += other.length;
+        self.penetration += other.penetration;
     }
 }
 
@@ -149,17 +204,29 @@ impl Objective for ArmObjective<'_> {
     }
 
     fn value(&self, x: &[Real]) -> Real {
-        self.score_path(&self.path(x)).value()
+        let mut buf = Buffers::new(self.start.len());
+        self.score_x(x, &mut buf, &mut Vec::new()).value()
     }
 
-    /// Forward differences: `dim + 1` evaluations instead of the default's `2·dim + 1`.
+    /// Forward differences that re-score only the two motions next to the moved waypoint.
     fn value_and_gradient(&self, x: &[Real], grad: &mut [Real]) -> Real {
-        let f0 = self.value(x);
+        let n = self.start.len();
+        let mut buf = Buffers::new(n);
+        let mut edges = Vec::with_capacity(self.waypoints + 1);
+        let base = self.score_x(x, &mut buf, &mut edges);
+        let f0 = base.value();
         let mut probe = x.to_vec();
         for i in 0..x.len() {
             let h = 1e-6 * (1.0 + x[i].abs());
             probe[i] = x[i] + h;
-            grad[i] = (self.value(&probe) - f0) / h;
+            let m = i / n + 1; // the moved path point; edges m - 1 and m touch it
+            let mut s = base;
+            for e in [m - 1, m] {
+                let new = self.score_edge(self.point(&probe, e), self.point(&probe, e + 1), &mut buf);
+                s.length += new.length - edges[e].length;
+                s.penetration += new.penetration - edges[e].penetration;
+            }
+            grad[i] = (s.value() - f0) / h;
             probe[i] = x[i];
         }
         f0

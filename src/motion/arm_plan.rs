@@ -29,9 +29,9 @@ use crate::plan::PlanError;
 use crate::planning::{Algorithm, Budget, Optimizer, Progress, RunControl, StopReason, registry};
 
 /// Iterations over which the best must improve by at least [`STALL_IMPROVEMENT`] to go on.
-pub const STALL_ITERATIONS: usize = 10;
+pub const STALL_ITERATIONS: usize = 6;
 /// Relative improvement (fraction) below which a free best counts as converged.
-pub const STALL_IMPROVEMENT: Real = 0.005;
+pub const STALL_IMPROVEMENT: Real = 0.01;
 /// Searches run before giving up (seed, seed + 1, …), each with finer coarse sampling.
 pub const ATTEMPTS: usize = 3;
 

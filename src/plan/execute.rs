@@ -10,6 +10,7 @@ use super::validate::{Validated, validate};
 use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult, Warning};
 use crate::geometry::segment_sphere::P3;
 use crate::math::Real;
+use crate::planning::refine::{RefineOptions, refine};
 use crate::planning::{Budget, PointProblem, RunControl, StopReason, registry};
 
 /// Plans `request`: point mode (the paper's problem) here; arm mode through [`plan_arm_mode`].
@@ -94,7 +95,13 @@ fn plan_point_mode(
     stop_error(outcome.stop, request)?;
     let optimizer_points = problem.points(&outcome.best);
     let optimizer_path = path_report(&problem, &optimizer_points);
-    let path = optimizer_path.clone();
+    let path = if request.refine {
+        let points = refine(&problem, &outcome.best, &RefineOptions::default(), control, deadline)
+            .or_else(|stop| stop_error(stop, request).map(|()| optimizer_points.clone()))?;
+        path_report(&problem, &points)
+    } else {
+        optimizer_path.clone()
+    };
     if !path.collision_free {
         return Err(PlanError::PlanningFailed {
             message: format!("the best path found comes {:.3} mm too close to a sphere", -path.min_clearance),

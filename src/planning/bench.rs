@@ -127,6 +127,17 @@ impl BenchSpec {
         if self.algorithms.is_empty() {
             return Err(PlanError::invalid("algorithms", "name at least one algorithm"));
         }
+        let known = crate::scenarios::all().len();
+        if self.scenarios.len() > known {
+            return Err(PlanError::invalid(
+                "scenarios",
+                format!("at most {known} scenarios, got {}", self.scenarios.len()),
+            ));
+        }
+        if self.algorithms.len() > Algorithm::ALL.len() {
+            let message = format!("at most {} algorithms, got {}", Algorithm::ALL.len(), self.algorithms.len());
+            return Err(PlanError::invalid("algorithms", message));
+        }
         for (i, name) in self.scenarios.iter().enumerate() {
             if self.scenarios[..i].contains(name) {
                 return Err(PlanError::invalid(format!("scenarios[{i}]"), format!("{name} is listed twice")));
@@ -144,6 +155,14 @@ impl BenchSpec {
             ));
         }
         check_budget(&bench_request(&self.scenarios[0], self))?;
+        let total = self.total_runs() as u64 * self.evaluations_per_run();
+        if total > limits::MAX_BENCH_EVALUATIONS {
+            let message = format!(
+                "scenarios × algorithms × runs × population × (iterations + 1) = {total} evaluations exceeds {}",
+                limits::MAX_BENCH_EVALUATIONS
+            );
+            return Err(PlanError::invalid("runs", message));
+        }
         Ok(())
     }
 

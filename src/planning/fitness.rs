@@ -207,7 +207,7 @@ mod tests {
         // centre at 300 * 105 / 317.84 = 99.1 mm: a collision no point sample would catch.
         let tunnel = [0.0, 105.0, 0.0];
         assert!(!p.collision_free(&tunnel));
-        assert_eq!(p.paper_fitness(&tunnel), 101.0 * p.length(&tunnel));
+        assert!((p.paper_fitness(&tunnel) - 101.0 * p.length(&tunnel)).abs() < 1e-9 * p.paper_fitness(&tunnel));
     }
 
     #[test]

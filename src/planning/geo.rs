@@ -255,3 +255,92 @@ impl Optimizer for Geo {
         run.outcome(&flock, StopReason::Completed)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+
+    use super::*;
+
+    struct Bowl;
+    impl Objective for Bowl {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn lower(&self) -> &[Real] {
+            &[-5.0, -5.0]
+        }
+        fn upper(&self) -> &[Real] {
+            &[5.0, 5.0]
+        }
+        fn value(&self, x: &[Real]) -> Real {
+            x[0] * x[0] + x[1] * x[1]
+        }
+    }
+
+    #[test]
+    fn propensities_follow_linspace_from_the_first_to_the_last_iteration() {
+        assert_eq!(propensities(1, 5), (0.5, 1.0));
+        assert_eq!(propensities(3, 5), (1.25, 0.75));
+        assert_eq!(propensities(5, 5), (2.0, 0.5));
+        assert_eq!(propensities(1, 1), (2.0, 0.5));
+    }
+
+    #[test]
+    fn step_is_r1_pa_attack_plus_r2_pc_norm_a_unit_cruise() {
+        // A = (3, 4), |A| = 5; C = (-4, 3), |C| = 5: dx = 0.5·1·A + 0.2·2·5·C/5 = (1.5, 2) + (-1.6, 1.2).
+        let mut dx = [0.0; 2];
+        step(&[3.0, 4.0], &[-4.0, 3.0], 0.5, 0.2, 1.0, 2.0, &mut dx);
+        assert!((dx[0] + 0.1).abs() < 1e-12 && (dx[1] - 3.2).abs() < 1e-12, "{dx:?}");
+    }
+
+    #[test]
+    fn cruise_is_perpendicular_to_attack() {
+        let mut rng = StdRng::seed_from_u64(1);
+        let attack = [0.3, -2.0, 1e-9, 4.0, 0.0, -0.7, 1.5, 2.2, -3.1];
+        let mut c = [0.0; 9];
+        for _ in 0..1000 {
+            assert!(cruise_vector(&attack, &mut rng, &mut c));
+            let dot: Real = attack.iter().zip(&c).map(|(a, b)| a * b).sum();
+            let scale = c.iter().map(|v| v.abs()).fold(0.0, Real::max);
+            assert!(dot.abs() < 1e-12 * scale.max(1.0), "A·C = {dot}");
+            // The components below the tolerance (1e-9 and 0) are never the fixed one.
+            assert!(c[2].abs() <= 1.0 && c[4].abs() <= 1.0);
+        }
+    }
+
+    #[test]
+    fn one_dimension_has_no_cruise_and_steps_along_the_attack() {
+        let mut rng = StdRng::seed_from_u64(2);
+        let mut c = [7.0];
+        assert!(!cruise_vector(&[2.0], &mut rng, &mut c));
+        assert_eq!(c, [0.0]);
+        let mut dx = [0.0];
+        step(&[2.0], &c, 0.5, 0.9, 1.5, 1.0, &mut dx);
+        assert_eq!(dx, [1.5]);
+    }
+
+    #[test]
+    fn memory_takes_a_position_only_when_strictly_better() {
+        let mut rng = StdRng::seed_from_u64(3);
+        let mut flock = Flock::new(&Bowl, 2, &mut rng);
+        let before = flock.memory(0).to_vec();
+        let f0 = flock.f_mem[0];
+        flock.place(0, &[1.0, 1.0]);
+        assert!(!flock.remember(0, f0), "an equal value must not replace the memory");
+        assert_eq!(flock.memory(0), &before[..]);
+        assert!(flock.remember(0, f0 - 1e-9));
+        assert_eq!(flock.memory(0), &[1.0, 1.0]);
+        assert_eq!(flock.position(0), &[1.0, 1.0]);
+    }
+
+    #[test]
+    fn a_run_costs_population_times_iterations_plus_one() {
+        let mut rng = StdRng::seed_from_u64(4);
+        let out = Geo.run(&Bowl, &Budget::new(10, 30), &mut rng, &mut RunControl::none());
+        assert_eq!(out.evaluations, 10 * 31);
+        assert_eq!(out.curve.len(), 30);
+        assert!(out.curve.windows(2).all(|w| w[1] <= w[0]));
+        assert!(out.best_value < 1e-2, "{}", out.best_value);
+    }
+}
