@@ -10,7 +10,6 @@
 
 use parry3d_f64::math::Vector;
 
-use super::certificate::MotionBound;
 use super::collision::{Clearances, CollisionModel};
 use crate::kinematics::ArmSpec;
 use crate::math::{PI, Real};
@@ -29,7 +28,6 @@ const MAX_SAMPLES_PER_EDGE: usize = 16;
 #[derive(Debug, Clone)]
 pub struct ArmObjective<'a> {
     model: &'a CollisionModel,
-    bound: &'a MotionBound,
     start: Vec<Real>,
     goal: Vec<Real>,
     waypoints: usize,
@@ -64,7 +62,6 @@ impl<'a> ArmObjective<'a> {
     pub fn new(
         arm: &ArmSpec,
         model: &'a CollisionModel,
-        bound: &'a MotionBound,
         start: &[Real],
         goal: &[Real],
         waypoints: usize,
@@ -82,7 +79,6 @@ impl<'a> ArmObjective<'a> {
         }
         Self {
             model,
-            bound,
             start: start.to_vec(),
             goal: goal.to_vec(),
             waypoints,
@@ -242,13 +238,12 @@ mod tests {
     fn free_straight_motion_scores_its_tool_length() {
         let arm = ArmSpec::paper();
         let model = CollisionModel::new(&arm, &[], 0.0);
-        let bound = MotionBound::new(&arm);
         // Only joint 1 turns by 0.5 rad at q = 0: the flange circles the base axis at radius
         // |(0, -174)| = 174 mm (FK of q = 0 is (0, -174, 530)), an arc of 87 mm.
         let start = vec![0.0; 6];
         let mut goal = start.clone();
         goal[0] = 0.5;
-        let obj = ArmObjective::new(&arm, &model, &bound, &start, &goal, 1);
+        let obj = ArmObjective::new(&arm, &model, &start, &goal, 1);
         let mid: Vec<Real> = start.iter().zip(&goal).map(|(a, b)| 0.5 * (a + b)).collect();
         let s = obj.score_path(&obj.path(&mid));
         assert_eq!(s.penetration, 0.0);
@@ -260,8 +255,7 @@ mod tests {
         let arm = ArmSpec::paper();
         let sphere = [Sphere { center: [0.0, -174.0, 530.0], radius: 50.0 }];
         let model = CollisionModel::new(&arm, &sphere, 0.0);
-        let bound = MotionBound::new(&arm);
-        let obj = ArmObjective::new(&arm, &model, &bound, &[0.0; 6], &[0.1; 6], 1);
+        let obj = ArmObjective::new(&arm, &model, &[0.0; 6], &[0.1; 6], 1);
         assert!(obj.value(&[0.05; 6]) > COLLISION_OFFSET);
     }
 }

@@ -105,7 +105,7 @@ pub fn plan_arm(
     let bound = MotionBound::new(arm);
     let direct = vec![start.to_vec(), goal.to_vec()];
     if let Ok(min_clearance) = certify_path(model, &bound, &direct) {
-        let probe = ArmObjective::new(arm, model, &bound, start, goal, 0);
+        let probe = ArmObjective::new(arm, model, start, goal, 0);
         return Ok(ArmPlan {
             optimizer_score: probe.score_path(&direct),
             optimizer_joints: direct.clone(),
@@ -121,7 +121,7 @@ pub fn plan_arm(
     let mut evaluations = 0;
     let mut last_failure = None;
     for attempt in 0..ATTEMPTS {
-        let mut objective = ArmObjective::new(arm, model, &bound, start, goal, settings.waypoints.max(1) + attempt);
+        let mut objective = ArmObjective::new(arm, model, start, goal, settings.waypoints.max(1) + attempt);
         objective.step_mm /= (1 << attempt) as Real;
         objective.margin *= (attempt + 1) as Real;
         let mut rng = StdRng::seed_from_u64(settings.seed.wrapping_add(attempt as u64));

@@ -7,5 +7,6 @@ pub mod certificate;
 pub mod collision;
 pub mod timing;
 pub mod trajectory;
+pub mod verify;
 
 pub use trajectory::{Trajectory, TrajectoryPoint};
