@@ -94,10 +94,10 @@ fn overload_latency(c: &mut Criterion) {
     let workers = 1;
     let (base, state) = rt.block_on(serve(ServiceConfig { workers, queue: 0, ..ServiceConfig::default() }));
     let client = reqwest::Client::new();
-    let long = json!({ "scenario": "paper/four", "population": 1000, "iterations": 5000 });
-    let job: Value = rt.block_on(async {
-        client.post(format!("{base}/v1/jobs")).json(&long).send().await.expect("sent").json().await.expect("JSON")
-    });
+    // Occupy the only worker with a task that waits on a gate, so every plan request is refused.
+    let (gate, wait) = std::sync::mpsc::channel::<()>();
+    let occupy = Box::new(move || drop(wait.recv()));
+    state.jobs.pool().try_submit(std::sync::Arc::default(), occupy).expect("an idle pool takes a task");
     while state.jobs.pool().stats().busy < workers {
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -118,13 +118,17 @@ fn overload_latency(c: &mut Criterion) {
     });
     samples.sort();
     let pct = |p: f64| samples[((samples.len() as f64 * p) as usize).min(samples.len() - 1)].as_secs_f64() * 1e6;
-    eprintln!("http/overloaded_429: {} answers, p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs", samples.len(), pct(0.5), pct(0.99), pct(1.0));
+    eprintln!(
+        "http/overloaded_429: {} answers, p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs",
+        samples.len(),
+        pct(0.5),
+        pct(0.99),
+        pct(1.0)
+    );
     let mut group = c.benchmark_group("http");
     group.bench_function("overloaded_429", |b| b.iter(|| rt.block_on(one())));
     group.finish();
-    if let Some(id) = job["id"].as_str() {
-        rt.block_on(async { drop(client.delete(format!("{base}/v1/jobs/{id}")).send().await) });
-    }
+    drop(gate);
 }
 
 criterion_group!(benches, http_throughput, overload_latency);

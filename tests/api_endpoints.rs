@@ -171,7 +171,8 @@ async fn ik_recovers_the_joints_fk_was_given_and_workspace_reports_the_reach() {
     assert_eq!(ik.body["method"], json!("analytic"));
     let best = &ik.body["solutions"][0]["joints"];
     assert!(q.iter().enumerate().all(|(k, &v)| close(&best[k], v, 1e-6)), "{best}");
-    let with_rotation = json!({ "pose": { "position": fk.body["pose"]["position"], "rotation": fk.body["pose"]["rotation"] } });
+    let with_rotation =
+        json!({ "pose": { "position": fk.body["pose"]["position"], "rotation": fk.body["pose"]["rotation"] } });
     assert_eq!(post(&app, "/v1/kinematics/ik", &with_rotation).await.status, StatusCode::OK);
     let ws = post(&app, "/v1/kinematics/workspace", &json!({ "samples": 2000, "seed": 1 })).await;
     assert_eq!(ws.status, StatusCode::OK, "{}", ws.text);

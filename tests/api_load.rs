@@ -29,17 +29,23 @@ async fn a_burst_of_ten_times_capacity_is_accepted_or_refused_and_nothing_is_los
             (status, retry, response.json::<Value>().await.expect("JSON"))
         })
     });
-    let answers: Vec<(u16, bool, Value)> = futures_util::future::join_all(sends).await.into_iter().map(|r| r.expect("task ends")).collect();
-    let accepted: Vec<String> =
-        answers.iter().filter(|(s, _, _)| *s == 202).map(|(_, _, b)| b["id"].as_str().expect("id").to_owned()).collect();
-    let refused = answers.iter().filter(|(s, retry, b)| *s == 429 && *retry && b["error"]["code"] == "OVERLOADED").count();
+    let answers: Vec<(u16, bool, Value)> =
+        futures_util::future::join_all(sends).await.into_iter().map(|r| r.expect("task ends")).collect();
+    let accepted: Vec<String> = answers
+        .iter()
+        .filter(|(s, _, _)| *s == 202)
+        .map(|(_, _, b)| b["id"].as_str().expect("id").to_owned())
+        .collect();
+    let refused =
+        answers.iter().filter(|(s, retry, b)| *s == 429 && *retry && b["error"]["code"] == "OVERLOADED").count();
     assert_eq!(accepted.len() + refused, burst, "every answer is a 202 or a 429 OVERLOADED: {answers:?}");
     assert!(accepted.len() >= WORKERS + QUEUE, "the first W + Q always fit, accepted {}", accepted.len());
     assert!(refused > 0, "a burst of 10 × capacity overflows");
     let end = Instant::now() + Duration::from_secs(120);
     for id in &accepted {
         loop {
-            let job: Value = client.get(format!("{base}/v1/jobs/{id}")).send().await.expect("sent").json().await.expect("JSON");
+            let job: Value =
+                client.get(format!("{base}/v1/jobs/{id}")).send().await.expect("sent").json().await.expect("JSON");
             if job["status"] == "succeeded" {
                 break;
             }
@@ -48,7 +54,8 @@ async fn a_burst_of_ten_times_capacity_is_accepted_or_refused_and_nothing_is_los
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
     }
-    let page: Value = client.get(format!("{base}/v1/jobs?limit=100")).send().await.expect("sent").json().await.expect("JSON");
+    let page: Value =
+        client.get(format!("{base}/v1/jobs?limit=100")).send().await.expect("sent").json().await.expect("JSON");
     assert_eq!(page["total"], json!(accepted.len()), "the store holds exactly the accepted jobs");
     assert_eq!(state.metrics.requests_with("/v1/jobs", 429), refused as u64);
 }

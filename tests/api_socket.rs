@@ -35,7 +35,8 @@ async fn read_events(response: reqwest::Response, mut until: impl FnMut(&str, &V
 }
 
 async fn submit(client: &reqwest::Client, base: &str, body: &Value) -> String {
-    let answer: Value = client.post(format!("{base}/v1/jobs")).json(body).send().await.expect("sent").json().await.expect("JSON");
+    let answer: Value =
+        client.post(format!("{base}/v1/jobs")).json(body).send().await.expect("sent").json().await.expect("JSON");
     answer["id"].as_str().expect("an id").to_owned()
 }
 
@@ -49,11 +50,17 @@ async fn events_stream_progress_then_the_result_and_end() {
     let response = client.get(format!("{base}/v1/jobs/{id}/events")).send().await.expect("sent");
     assert_eq!(response.status(), 200);
     assert_eq!(response.headers()["content-type"], "text/event-stream");
-    let events = tokio::time::timeout(Duration::from_secs(60), read_events(response, |_, _| false)).await.expect("the stream ends");
+    let events = tokio::time::timeout(Duration::from_secs(60), read_events(response, |_, _| false))
+        .await
+        .expect("the stream ends");
     let (last, body) = events.last().expect("at least the final event");
     assert_eq!(last, "succeeded");
     assert_eq!(body["result"]["path"]["collision_free"], json!(true));
-    let iterations: Vec<u64> = events.iter().filter(|(n, _)| n == "progress").filter_map(|(_, d)| d["progress"]["iteration"].as_u64()).collect();
+    let iterations: Vec<u64> = events
+        .iter()
+        .filter(|(n, _)| n == "progress")
+        .filter_map(|(_, d)| d["progress"]["iteration"].as_u64())
+        .collect();
     assert!(iterations.windows(2).all(|w| w[0] <= w[1]), "progress never goes back: {iterations:?}");
     assert!(events.iter().all(|(n, _)| n == "progress" || n == "succeeded"));
 }
@@ -70,7 +77,9 @@ async fn delete_stops_a_running_job_within_an_iteration_and_the_stream_says_canc
     let started = Instant::now();
     let delete = client.delete(format!("{base}/v1/jobs/{id}")).send().await.expect("sent");
     assert_eq!(delete.status(), 202);
-    let events = tokio::time::timeout(Duration::from_secs(10), read_events(response, |_, _| false)).await.expect("the stream ends");
+    let events = tokio::time::timeout(Duration::from_secs(10), read_events(response, |_, _| false))
+        .await
+        .expect("the stream ends");
     let (last, body) = events.last().expect("a final event");
     assert_eq!(last, "cancelled");
     assert_eq!(body["error"]["code"], json!("CANCELLED"));

@@ -32,7 +32,8 @@ fn validation_errors_name_the_field() {
     assert_eq!(field_of(&PlanRequest { scenario: Some("paper/five".into()), ..base.clone() }), "scenario");
     let many = vec![Sphere { center: [0.0, 0.0, 1e4], radius: 1.0 }; 1001];
     assert_eq!(field_of(&PlanRequest { obstacles: Some(many), ..base.clone() }), "obstacles");
-    let bad_radius = vec![Sphere { center: [0.0, 0.0, 0.0], radius: 1.0 }, Sphere { center: [0.0, 0.0, 0.0], radius: 0.0 }];
+    let bad_radius =
+        vec![Sphere { center: [0.0, 0.0, 0.0], radius: 1.0 }, Sphere { center: [0.0, 0.0, 0.0], radius: 0.0 }];
     assert_eq!(field_of(&PlanRequest { obstacles: Some(bad_radius), ..base.clone() }), "obstacles[1].radius");
     assert_eq!(field_of(&PlanRequest { start: at([0.0, f64::NAN, 0.0]), ..base.clone() }), "start.position[1]");
     let no_goal = PlanRequest { scenario: None, start: at([0.0; 3]), ..base.clone() };
@@ -79,7 +80,10 @@ fn a_plan_reports_both_paths_and_its_budget() {
     assert_eq!(r.optimizer_path.points.len(), 5);
     assert!(r.path.collision_free && r.path.min_clearance > 0.0);
     assert!(r.path.length <= r.optimizer_path.length || !r.optimizer_path.collision_free);
-    assert_eq!(r.fitness, if r.optimizer_path.collision_free { r.optimizer_path.length } else { 101.0 * r.optimizer_path.length });
+    assert_eq!(
+        r.fitness,
+        if r.optimizer_path.collision_free { r.optimizer_path.length } else { 101.0 * r.optimizer_path.length }
+    );
 }
 
 #[test]

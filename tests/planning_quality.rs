@@ -49,7 +49,10 @@ fn the_same_seed_gives_the_same_bits() {
             opt.run(&p, &Budget::new(20, 40), &mut rng, &mut RunControl::none())
         };
         let (a, b, c) = (run(9), run(9), run(10));
-        assert_eq!(a.best.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.best.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            a.best.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            b.best.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
         assert_eq!(a.curve, b.curve);
         assert_ne!(a.best, c.best, "{alg}: another seed should give another run");
     }

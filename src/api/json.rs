@@ -57,8 +57,8 @@ pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiEr
     }
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value =
-        serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))?;
-    de.end().map_err(|e| rejection(".".to_owned(), &e, prefix))?;
+        serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(&e.path().to_string(), e.inner(), prefix))?;
+    de.end().map_err(|e| rejection(".", &e, prefix))?;
     Ok(value)
 }
 
@@ -67,7 +67,7 @@ pub fn from_value<T: DeserializeOwned>(value: serde_json::Value, prefix: &str) -
     if !value.is_object() {
         return Err(not_an_object(prefix));
     }
-    serde_path_to_error::deserialize(value).map_err(|e| rejection(e.path().to_string(), e.inner(), prefix))
+    serde_path_to_error::deserialize(value).map_err(|e| rejection(&e.path().to_string(), e.inner(), prefix))
 }
 
 /// Serde would read a struct from a JSON array too; the API takes objects only.
@@ -76,8 +76,8 @@ fn not_an_object(prefix: &str) -> ApiError {
     ApiError::new(ErrorDetail { field: (!prefix.is_empty()).then(|| prefix.to_owned()), ..detail })
 }
 
-fn rejection(path: String, inner: &serde_json::Error, prefix: &str) -> ApiError {
-    let field = match (prefix, path.as_str()) {
+fn rejection(path: &str, inner: &serde_json::Error, prefix: &str) -> ApiError {
+    let field = match (prefix, path) {
         ("", ".") => None,
         (p, ".") => Some(p.to_owned()),
         ("", f) => Some(f.to_owned()),

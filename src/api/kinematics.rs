@@ -13,7 +13,9 @@ use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
 use crate::kinematics::fk::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
-use crate::kinematics::{ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose};
+use crate::kinematics::{
+    ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
+};
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
 use crate::plan::PlanError;
@@ -118,7 +120,10 @@ impl PoseInput {
     pub fn isometry(&self) -> Result<Iso3, ApiError> {
         for (k, &p) in self.position.iter().enumerate() {
             if !p.is_finite() || p.abs() > MAX_COORDINATE_MM {
-                return Err(ApiError::invalid(format!("pose.position[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
+                return Err(ApiError::invalid(
+                    format!("pose.position[{k}]"),
+                    format!("must be finite within ±{MAX_COORDINATE_MM} mm"),
+                ));
             }
         }
         let rotation = match (&self.rotation, &self.quaternion) {
@@ -127,7 +132,10 @@ impl PoseInput {
             (None, Some([x, y, z, w])) => {
                 let norm = (x * x + y * y + z * z + w * w).sqrt();
                 if !norm.is_finite() || (norm - 1.0).abs() > 1e-6 {
-                    return Err(ApiError::invalid("pose.quaternion", format!("must be a unit quaternion, |q| = {norm}")));
+                    return Err(ApiError::invalid(
+                        "pose.quaternion",
+                        format!("must be a unit quaternion, |q| = {norm}"),
+                    ));
                 }
                 UnitQuat::new_normalize(nalgebra::Quaternion::new(*w, *x, *y, *z))
             }
@@ -135,7 +143,10 @@ impl PoseInput {
                 let m = Mat3::from_fn(|r, c| rows[r][c]);
                 let off = (m.transpose() * m - Mat3::identity()).abs().max();
                 if !off.is_finite() || off > 1e-6 || m.determinant() <= 0.0 {
-                    return Err(ApiError::invalid("pose.rotation", format!("must be a rotation matrix, |RᵀR − I| = {off:.2e}")));
+                    return Err(ApiError::invalid(
+                        "pose.rotation",
+                        format!("must be a rotation matrix, |RᵀR − I| = {off:.2e}"),
+                    ));
                 }
                 UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m))
             }
@@ -147,7 +158,7 @@ impl PoseInput {
 /// An inverse-kinematics request.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-#[schema(example = json!({"pose": {"position": [0.0, -174.0, 530.0], "quaternion": [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}}))]
+#[schema(example = json!({"pose": {"position": [0.0, -174.0, 530.0], "quaternion": [std::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f64::consts::FRAC_1_SQRT_2]}}))]
 pub struct IkRequest {
     /// The arm; the paper's Table 1 arm when absent.
     #[serde(default)]
@@ -175,7 +186,10 @@ pub struct IkRequest {
         (status = 429, description = "`OVERLOADED`", body = ErrorBody),
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
         (status = 504, description = "`TIMED_OUT`: no worker was free before the default deadline", body = ErrorBody)))]
-pub async fn ik(State(state): State<AppState>, ApiJson(request): ApiJson<IkRequest>) -> Result<Json<IkResult>, ApiError> {
+pub async fn ik(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<IkRequest>,
+) -> Result<Json<IkResult>, ApiError> {
     let arm = request.arm.unwrap_or_default();
     arm.validate("arm").map_err(invalid)?;
     let target = request.pose.isometry()?;

@@ -110,6 +110,13 @@ fn add_limits(doc: &mut Value) {
     for (field, key, value) in rows {
         set(doc, &format!("{plan}/{field}"), key, value);
     }
+    // Batch items are checked one by one: a malformed item gets its own 422 entry, so any
+    // JSON value is accepted in the array.
+    let any_item = json!({ "anyOf": [
+        { "$ref": "#/components/schemas/PlanRequest" },
+        { "description": "Anything else is answered by a 422 entry of its own in `results`." }
+    ] });
+    set(doc, "/components/schemas/BatchRequest/properties/requests", "items", any_item);
     // Seeds are u64: the whole range is accepted, beyond int64's.
     for schema in ["PlanRequest", "BenchSpec", "WorkspaceRequest"] {
         let seed = format!("/components/schemas/{schema}/properties/seed");
@@ -117,7 +124,12 @@ fn add_limits(doc: &mut Value) {
         set(doc, &seed, "maximum", json!(u64::MAX));
     }
     // `details` is any JSON value, `null` included (serde_json::Value).
-    set(doc, "/components/schemas/Warning/properties", "details", json!({ "description": "The numbers, machine-readable (any JSON value)." }));
+    set(
+        doc,
+        "/components/schemas/Warning/properties",
+        "details",
+        json!({ "description": "The numbers, machine-readable (any JSON value)." }),
+    );
     set(doc, "/components/schemas/Sphere/properties/radius", "exclusiveMinimum", json!(0));
     set(doc, "/components/schemas/Sphere/properties/radius", "maximum", json!(limits::MAX_COORDINATE_MM));
     let mut text = String::from("\n\n## Limits\n\n| limit | value | bounds |\n| --- | --- | --- |\n");

@@ -9,12 +9,16 @@ use crate::math::{Real, TAU};
 #[inline]
 pub fn nearest_variant(q: Real, limit: &JointLimit, reference: Real) -> Option<Real> {
     const EPS: Real = 1e-12;
-    let k_lo = ((limit.min - EPS - q) / TAU).ceil();
-    let k_hi = ((limit.max + EPS - q) / TAU).floor();
+    const INV_TAU: Real = 1.0 / TAU;
+    if q >= limit.min && q <= limit.max && (q - reference).abs() <= crate::math::PI {
+        return Some(q);
+    }
+    let k_lo = ((limit.min - EPS - q) * INV_TAU).ceil();
+    let k_hi = ((limit.max + EPS - q) * INV_TAU).floor();
     if k_lo > k_hi {
         return None;
     }
-    let k = ((reference - q) / TAU).round().clamp(k_lo, k_hi);
+    let k = ((reference - q) * INV_TAU).round().clamp(k_lo, k_hi);
     Some((q + TAU * k).clamp(limit.min, limit.max))
 }
 

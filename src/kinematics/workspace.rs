@@ -3,6 +3,7 @@
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -51,8 +52,10 @@ pub struct WorkspaceReport {
     pub point: Option<ReachVerdict>,
 }
 
-/// Sweeps `samples` configurations of a validated `arm` drawn with `StdRng::seed_from_u64(seed)`;
-/// `point` (mm) gets a reachability verdict. Same arguments, same report, bit for bit.
+/// Sweeps `samples` configurations of a validated `arm`, uniform within the joint limits, in
+/// parallel chunks of 4,096, each drawn from its own `StdRng` seeded from `seed` and the chunk
+/// index; `point` (mm) gets a reachability verdict. Same arguments, same report, bit for bit,
+/// whatever the thread count.
 pub fn sweep(
     arm: &ArmSpec,
     samples: usize,
@@ -67,40 +70,117 @@ pub fn sweep(
     }
     let model = ReachModel::new(arm);
     let shoulder = Vec3::from(model.shoulder());
-    let chain = DhChain::new(arm);
-    let tool = arm.tool.map_or_else(Vec3::zeros, |t| Vec3::from(t.position));
-    let mut rng = StdRng::seed_from_u64(seed);
-    let mut q = vec![0.0; arm.dof()];
-    let mut farthest = q.clone();
-    let (mut lo, mut hi) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY));
-    let (mut base2, mut shoulder2) = (0.0_f64, 0.0_f64);
-    for _ in 0..samples {
-        for (qi, l) in q.iter_mut().zip(&arm.joint_limits) {
-            *qi = rng.random_range(l.min..l.max);
-        }
-        let f = chain.flange(&q);
-        let p = f.origin + f.rotation * tool;
-        lo = lo.inf(&p);
-        hi = hi.sup(&p);
-        base2 = base2.max(p.norm_squared());
-        let s2 = (p - shoulder).norm_squared();
-        if s2 > shoulder2 {
-            shoulder2 = s2;
-            farthest.copy_from_slice(&q);
-        }
-    }
+    let sampler = Sampler::new(arm, shoulder);
+    let chunks = samples.div_ceil(CHUNK);
+    let parts: Vec<Extremes> =
+        (0..chunks).into_par_iter().map(|c| sampler.run(chunk_seed(seed, c), CHUNK.min(samples - c * CHUNK))).collect();
+    let mut all = parts.into_iter();
+    let first = all.next().unwrap_or_else(|| Extremes::empty(arm.dof()));
+    let e = all.fold(first, Extremes::merge);
     Ok(WorkspaceReport {
         samples,
         seed,
         shoulder: shoulder.into(),
-        max_reach_base_mm: base2.sqrt(),
-        max_reach_shoulder_mm: shoulder2.sqrt(),
-        farthest_joints: farthest,
-        aabb: Aabb { min: lo.into(), max: hi.into() },
+        max_reach_base_mm: e.base2.sqrt(),
+        max_reach_shoulder_mm: e.shoulder2.sqrt(),
+        farthest_joints: e.farthest,
+        aabb: Aabb { min: e.lo.into(), max: e.hi.into() },
         analytic_reach_shoulder_mm: model.reach(),
         analytic_reach_kind: model.kind(),
         point: point.map(|p| model.check(p)),
     })
+}
+
+/// Samples per parallel chunk; each chunk has its own generator, so the report does not
+/// depend on the number of threads.
+const CHUNK: usize = 4_096;
+
+/// The generator seed of chunk `c`: SplitMix64 of `seed` and `c`.
+fn chunk_seed(seed: u64, c: usize) -> u64 {
+    let mut z = seed ^ (c as u64).wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// What one chunk of samples found.
+struct Extremes {
+    base2: Real,
+    shoulder2: Real,
+    farthest: Vec<Real>,
+    lo: Vec3,
+    hi: Vec3,
+}
+
+impl Extremes {
+    fn empty(dof: usize) -> Self {
+        Self {
+            base2: 0.0,
+            shoulder2: 0.0,
+            farthest: vec![0.0; dof],
+            lo: Vec3::repeat(Real::INFINITY),
+            hi: Vec3::repeat(Real::NEG_INFINITY),
+        }
+    }
+
+    /// Both chunks' extremes; on a tie the earlier chunk's farthest configuration stays.
+    fn merge(self, other: Self) -> Self {
+        let (shoulder2, farthest) = if other.shoulder2 > self.shoulder2 {
+            (other.shoulder2, other.farthest)
+        } else {
+            (self.shoulder2, self.farthest)
+        };
+        Self {
+            base2: self.base2.max(other.base2),
+            shoulder2,
+            farthest,
+            lo: self.lo.inf(&other.lo),
+            hi: self.hi.sup(&other.hi),
+        }
+    }
+}
+
+/// The arm prepared for sampling.
+struct Sampler {
+    chain: DhChain,
+    tool: Vec3,
+    shoulder: Vec3,
+    /// Per joint: lowest angle and range width (rad).
+    ranges: Vec<(Real, Real)>,
+}
+
+impl Sampler {
+    fn new(arm: &ArmSpec, shoulder: Vec3) -> Self {
+        Self {
+            chain: DhChain::new(arm),
+            tool: arm.tool.map_or_else(Vec3::zeros, |t| Vec3::from(t.position)),
+            shoulder,
+            ranges: arm.joint_limits.iter().map(|l| (l.min, l.max - l.min)).collect(),
+        }
+    }
+
+    /// `count` uniform configurations drawn from `StdRng::seed_from_u64(seed)`.
+    fn run(&self, seed: u64, count: usize) -> Extremes {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let mut e = Extremes::empty(self.ranges.len());
+        let mut q = vec![0.0; self.ranges.len()];
+        for _ in 0..count {
+            for (qi, &(min, width)) in q.iter_mut().zip(&self.ranges) {
+                *qi = min + width * rng.random::<Real>();
+            }
+            let f = self.chain.flange(&q);
+            let p = f.origin + f.rotation * self.tool;
+            e.lo = e.lo.inf(&p);
+            e.hi = e.hi.sup(&p);
+            e.base2 = e.base2.max(p.norm_squared());
+            let s2 = (p - self.shoulder).norm_squared();
+            if s2 > e.shoulder2 {
+                e.shoulder2 = s2;
+                e.farthest.copy_from_slice(&q);
+            }
+        }
+        e
+    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! tool path length (mm) plus a collision penalty over every link capsule.
 //!
 //! Each straight joint motion is sampled coarsely: about one sample per
-//! [`ArmObjective::step_mm`] of the largest chord any polyline point travels (at most 16). At each
+//! [`ArmObjective::step_mm`] of the largest chord any polyline point travels (at most 12). At each
 //! sample the penalty adds [`DEPTH_WEIGHT`] per mm that any capsule comes closer than
 //! `margin` to a sphere (or to a non-adjacent capsule), and [`COLLISION_OFFSET`] once if any
 //! sample does. So a value below `COLLISION_OFFSET` means the coarse check found the path free;
@@ -22,7 +22,7 @@ pub const DEPTH_WEIGHT: Real = 100.0;
 /// Half-width (rad) of each waypoint's search box around the straight start–goal line.
 pub const SEARCH_HALF_WIDTH: Real = PI;
 /// Most coarse samples per straight joint motion.
-const MAX_SAMPLES_PER_EDGE: usize = 16;
+const MAX_SAMPLES_PER_EDGE: usize = 12;
 
 /// Joint-space waypoint search for one arm-mode problem; implements [`Objective`].
 #[derive(Debug, Clone)]
@@ -84,7 +84,7 @@ impl<'a> ArmObjective<'a> {
             waypoints,
             lower,
             upper,
-            step_mm: 80.0,
+            step_mm: 100.0,
             margin: 10.0,
         }
     }

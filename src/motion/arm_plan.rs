@@ -29,7 +29,7 @@ use crate::plan::PlanError;
 use crate::planning::{Algorithm, Budget, Optimizer, Progress, RunControl, StopReason, registry};
 
 /// Iterations over which the best must improve by at least [`STALL_IMPROVEMENT`] to go on.
-pub const STALL_ITERATIONS: usize = 6;
+pub const STALL_ITERATIONS: usize = 5;
 /// Relative improvement (fraction) below which a free best counts as converged.
 pub const STALL_IMPROVEMENT: Real = 0.01;
 /// Searches run before giving up (seed, seed + 1, …), each with finer coarse sampling.
@@ -63,6 +63,8 @@ pub struct ArmPlan {
     pub optimizer_score: Score,
     /// Whether the optimiser's path is certified free.
     pub optimizer_free: bool,
+    /// Smallest clearance at the certificate's samples along the optimiser's path (mm).
+    pub optimizer_min_clearance: Real,
     /// The returned path, certified free, start and goal included (rad).
     pub joints: Vec<Vec<Real>>,
     /// Smallest clearance at the certificate's samples along `joints` (mm).
@@ -110,6 +112,7 @@ pub fn plan_arm(
             optimizer_score: probe.score_path(&direct),
             optimizer_joints: direct.clone(),
             optimizer_free: true,
+            optimizer_min_clearance: min_clearance,
             joints: direct,
             min_clearance,
             curve: Vec::new(),
@@ -150,6 +153,7 @@ pub fn plan_arm(
                     optimizer_score: objective.score_path(&path),
                     optimizer_joints: path,
                     optimizer_free: true,
+                    optimizer_min_clearance: clearance,
                     joints,
                     min_clearance,
                     curve: outcome.curve,

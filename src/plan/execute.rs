@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use rand::rngs::StdRng;
 
 use super::validate::{Validated, validate};
-use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult, Warning};
+use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::geometry::segment_sphere::P3;
 use crate::math::Real;
 use crate::planning::refine::{RefineOptions, refine};
@@ -28,13 +28,13 @@ pub fn execute(request: &PlanRequest, control: &mut RunControl<'_>) -> Result<Pl
 
 /// Arm mode: the motion engineer's hook (joint-space planning of every link capsule).
 fn plan_arm_mode(
-    _request: &PlanRequest,
-    _valid: &Validated,
-    _control: &mut RunControl<'_>,
-    _started: Instant,
-    _deadline: Option<Instant>,
+    request: &PlanRequest,
+    valid: &Validated,
+    control: &mut RunControl<'_>,
+    started: Instant,
+    deadline: Option<Instant>,
 ) -> Result<PlanResult, PlanError> {
-    Err(PlanError::invalid("mode", "arm mode is not available yet"))
+    super::arm::plan_arm_mode(request, valid, control, started, deadline)
 }
 
 /// The point problem of a validated request.
@@ -134,11 +134,6 @@ fn plan_point_mode(
 
 /// Point mode's last stage, the motion engineer's hook: follow `result.path` with the arm and
 /// fill `trajectory`, `tool_path` and `path.joints`, or explain in `warnings` why not.
-fn attach_motion(_request: &PlanRequest, _valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
-    result.warnings.push(Warning {
-        code: "NO_TRAJECTORY".into(),
-        message: "following the path with the arm is not available yet".into(),
-        details: serde_json::Value::Null,
-    });
-    Ok(())
+fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
+    super::motion_step::attach_motion(request, valid, result)
 }

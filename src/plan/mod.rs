@@ -1,8 +1,10 @@
 //! The pipeline: plan request JSON → validated problem → optimiser → path → joint trajectory →
 //! plan result. The only module that knows every stage.
 
+pub mod arm;
 pub mod error;
 pub mod execute;
+pub mod motion_step;
 pub mod request;
 pub mod result;
 pub mod validate;

@@ -94,9 +94,15 @@ impl PointProblem {
         best
     }
 
-    /// True when no segment is closer to a sphere centre than radius + clearance, eq. (27).
+    /// True when no segment is closer to a sphere centre than radius + clearance, eq. (27),
+    /// comparing squared distances (exact per segment, no square roots).
     pub fn collision_free(&self, x: &[Real]) -> bool {
-        self.min_clearance(x) >= 0.0
+        (0..=self.waypoints).all(|i| {
+            let (a, b) = (self.point(x, i), self.point(x, i + 1));
+            self.balls
+                .iter()
+                .all(|ball| closest(&a, &b, &ball.center).distance_squared >= ball.hit_radius * ball.hit_radius)
+        })
     }
 
     /// The paper's fitness (mm), eq. (28): `L + collision · L` with `collision` 0 or 100.

@@ -110,7 +110,8 @@ impl Flock {
 
     /// Moves eagle `i` towards memory `prey` (attack, cruise, step, move, clamp); it stays put
     /// when the attack vector is zero. Draws `dim` + 1 + 2 numbers from `rng` otherwise.
-    pub fn hunt(&mut self, i: usize, prey: usize, pa: Real, pc: Real, rng: &mut StdRng, lb: &[Real], ub: &[Real]) {
+    pub fn hunt(&mut self, i: usize, prey: usize, (pa, pc): (Real, Real), rng: &mut StdRng, objective: &dyn Objective) {
+        let (lb, ub) = (objective.lower(), objective.upper());
         let d = self.dim;
         for j in 0..d {
             self.attack[j] = self.mem[prey * d + j] - self.x[i * d + j];
@@ -233,16 +234,15 @@ impl Optimizer for Geo {
         let mut run = RunLoop::new(budget, control, cap);
         let mut flock = Flock::new(objective, size, rng);
         run.evaluations = size as u64;
-        let (lb, ub) = (objective.lower(), objective.upper());
         let mut perm = Vec::with_capacity(size);
         for t in 1..=budget.iterations {
             if let Some(stop) = run.stop_before(size as u64) {
                 return run.outcome(&flock, stop);
             }
-            let (pa, pc) = propensities(t, budget.iterations);
+            let propensity = propensities(t, budget.iterations);
             permutation(rng, &mut perm, size);
-            for i in 0..size {
-                flock.hunt(i, perm[i], pa, pc, rng, lb, ub);
+            for (i, &prey) in perm.iter().enumerate() {
+                flock.hunt(i, prey, propensity, rng, objective);
             }
             for i in 0..size {
                 let f = evaluate(objective, flock.position(i));

@@ -99,16 +99,21 @@ impl Polisher {
     }
 
     /// Spends one evaluation on the gradient step; false when there was nothing to polish.
-    fn spend(&mut self, objective: &dyn Objective, flock: &mut Flock) -> bool {
-        let current = self.stage.as_ref().map(|(_, b)| b.value());
+    /// With `look`, a fresher memory better than the polished one takes over.
+    fn spend(&mut self, objective: &dyn Objective, flock: &mut Flock, look: bool) -> bool {
+        let busy = self.stage.as_ref().is_some_and(|(_, b)| !b.converged());
+        if busy && !look {
+            return self.advance(objective, flock);
+        }
         let fresh = self.freshest(flock);
-        let switch = match (current, fresh, &self.stage) {
-            (_, None, None) => return false,
-            (_, Some(_), None) => true,
-            (Some(f), Some(i), Some((_, b))) => b.converged() || flock.f_mem[i] < f,
-            (_, None, Some((_, b))) if b.converged() => return false,
-            _ => false,
+        let switch = match (&self.stage, fresh) {
+            (_, None) => false,
+            (None, Some(_)) => true,
+            (Some((_, b)), Some(i)) => b.converged() || flock.f_mem[i] < b.value(),
         };
+        if !busy && !switch {
+            return false;
+        }
         if switch {
             let Some(i) = fresh else { return false };
             if let Some((_, b)) = &self.stage
@@ -119,6 +124,11 @@ impl Polisher {
             self.polished[i] = true;
             self.stage = Some((i, Bfgs::new(flock.memory(i), self.first_step)));
         }
+        self.advance(objective, flock)
+    }
+
+    /// One evaluation of the current stage; an improvement enters its eagle's memory.
+    fn advance(&mut self, objective: &dyn Objective, flock: &mut Flock) -> bool {
         let Some((source, stage)) = self.stage.as_mut() else { return false };
         if stage.step(objective) {
             let f = stage.value();
@@ -169,11 +179,11 @@ impl Optimizer for Igeo {
             if let Some(stop) = run.stop_before(size as u64) {
                 return run.outcome(&flock, stop);
             }
-            let (pa, pc) = propensities(t, iterations);
+            let propensity = propensities(t, iterations);
             permutation(rng, &mut perm, size);
             // The gradient step first, on the slots it can use; unused slots go back to hunting.
             let mut used = 0;
-            while used < gradient_slots && polisher.spend(objective, &mut flock) {
+            while used < gradient_slots && polisher.spend(objective, &mut flock, used == 0) {
                 used += 1;
             }
             hunting.fill(true);
@@ -188,7 +198,7 @@ impl Optimizer for Igeo {
                     rotate(&mut flock, i, perm[i], rng, lb, ub);
                     idle[i] = 0;
                 } else {
-                    flock.hunt(i, perm[i], pa, pc, rng, lb, ub);
+                    flock.hunt(i, perm[i], propensity, rng, objective);
                 }
             }
             for i in 0..size {

@@ -31,6 +31,9 @@ pub struct Bfgs {
     alpha: Real,
     trial: Vec<Real>,
     trial_g: Vec<Real>,
+    s: Vec<Real>,
+    y: Vec<Real>,
+    hy: Vec<Real>,
     first_step: Real,
     flat: usize,
     done: bool,
@@ -54,6 +57,9 @@ impl Bfgs {
             alpha: 1.0,
             trial: vec![0.0; dim],
             trial_g: vec![0.0; dim],
+            s: vec![0.0; dim],
+            y: vec![0.0; dim],
+            hy: vec![0.0; dim],
             first_step,
             flat: 0,
             done: dim == 0,
@@ -114,11 +120,13 @@ impl Bfgs {
 
     fn accept(&mut self, ft: Real) {
         let d = self.dim;
-        let s: Vec<Real> = (0..d).map(|j| self.trial[j] - self.x[j]).collect();
-        let y: Vec<Real> = (0..d).map(|j| self.trial_g[j] - self.g[j]).collect();
-        let sy: Real = s.iter().zip(&y).map(|(a, b)| a * b).sum();
-        let yy: Real = y.iter().map(|v| v * v).sum();
-        let ss: Real = s.iter().map(|v| v * v).sum();
+        for j in 0..d {
+            self.s[j] = self.trial[j] - self.x[j];
+            self.y[j] = self.trial_g[j] - self.g[j];
+        }
+        let sy: Real = self.s.iter().zip(&self.y).map(|(a, b)| a * b).sum();
+        let yy: Real = self.y.iter().map(|v| v * v).sum();
+        let ss: Real = self.s.iter().map(|v| v * v).sum();
         let progress = self.f - ft;
         self.flat = if progress <= FLAT * self.f.abs().max(1.0) { self.flat + 1 } else { 0 };
         if sy > 1e-12 * (ss * yy).sqrt() && sy > 0.0 {
@@ -127,7 +135,7 @@ impl Bfgs {
                 self.h = identity(d).into_iter().map(|v| v * scale).collect();
                 self.scaled = true;
             }
-            self.update_inverse_hessian(&s, &y, sy);
+            self.update_inverse_hessian(sy);
         }
         self.x.copy_from_slice(&self.trial);
         self.g.copy_from_slice(&self.trial_g);
@@ -139,15 +147,19 @@ impl Bfgs {
     }
 
     /// `H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ`, `ρ = 1 / (yᵀ s)`.
-    fn update_inverse_hessian(&mut self, s: &[Real], y: &[Real], sy: Real) {
+    fn update_inverse_hessian(&mut self, sy: Real) {
         let d = self.dim;
         let rho = 1.0 / sy;
-        let hy: Vec<Real> = (0..d).map(|i| (0..d).map(|j| self.h[i * d + j] * y[j]).sum()).collect();
-        let yhy: Real = y.iter().zip(&hy).map(|(a, b)| a * b).sum();
+        let (s, y, h, hy) = (&self.s, &self.y, &mut self.h, &mut self.hy);
+        for i in 0..d {
+            hy[i] = h[i * d..(i + 1) * d].iter().zip(y.iter()).map(|(a, b)| a * b).sum();
+        }
+        let yhy: Real = y.iter().zip(hy.iter()).map(|(a, b)| a * b).sum();
         let c = rho * rho * yhy + rho;
         for i in 0..d {
+            let row = &mut h[i * d..(i + 1) * d];
             for j in 0..d {
-                self.h[i * d + j] += c * s[i] * s[j] - rho * (hy[i] * s[j] + s[i] * hy[j]);
+                row[j] += c * s[i] * s[j] - rho * (hy[i] * s[j] + s[i] * hy[j]);
             }
         }
     }
@@ -157,7 +169,7 @@ impl Bfgs {
     fn new_direction(&mut self) {
         let d = self.dim;
         for i in 0..d {
-            self.direction[i] = -(0..d).map(|j| self.h[i * d + j] * self.g[j]).sum::<Real>();
+            self.direction[i] = -self.h[i * d..(i + 1) * d].iter().zip(&self.g).map(|(a, b)| a * b).sum::<Real>();
         }
         self.slope = self.direction.iter().zip(&self.g).map(|(a, b)| a * b).sum();
         let g_norm = self.g.iter().map(|v| v * v).sum::<Real>().sqrt();

@@ -1,0 +1,123 @@
+//! Arm mode in the pipeline: resolve the joint endpoints, plan a certified joint path
+//! ([`crate::motion::arm_plan`]), time it, verify it and build the [`PlanResult`].
+
+use std::time::Instant;
+
+use serde_json::json;
+
+use super::validate::Validated;
+use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
+use crate::kinematics::ArmSpec;
+use crate::math::Real;
+use crate::motion::arm_plan::{ArmSettings, plan_arm};
+use crate::motion::collision::CollisionModel;
+use crate::motion::deliver::deliver;
+use crate::motion::endpoint::{orientation_of, resolve_joints};
+use crate::planning::RunControl;
+
+/// Tool positions (mm) along the joint polyline `joints` (rad), about one per `step_mm`.
+pub fn tool_points(model: &CollisionModel, joints: &[Vec<Real>], step_mm: Real) -> Vec<[Real; 3]> {
+    let mut pts = Vec::new();
+    let mut out = Vec::new();
+    for (e, w) in joints.windows(2).enumerate() {
+        let a = model.tool_point(&w[0], &mut pts);
+        let b = model.tool_point(&w[1], &mut pts);
+        let steps = ((a.distance(b) / step_mm).ceil() as usize).clamp(1, 1000) * 4;
+        for k in usize::from(e > 0)..=steps {
+            let t = k as Real / steps as Real;
+            let q: Vec<Real> = w[0].iter().zip(&w[1]).map(|(x, y)| x + t * (y - x)).collect();
+            out.push(model.tool_point(&q, &mut pts).to_array());
+        }
+    }
+    out
+}
+
+/// Length of the polyline `points` (mm).
+pub fn polyline_length(points: &[[Real; 3]]) -> Real {
+    points.windows(2).map(|w| (0..3).map(|k| (w[1][k] - w[0][k]).powi(2)).sum::<Real>().sqrt()).sum()
+}
+
+/// The report of a certified joint path: tool points at the waypoints, the tool's arc length.
+fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance: Real, free: bool) -> PathReport {
+    let mut pts = Vec::new();
+    PathReport {
+        points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
+        length: polyline_length(&tool_points(model, joints, 2.0)),
+        min_clearance: if min_clearance.is_finite() { min_clearance } else { Real::MAX },
+        collision_free: free,
+        joints: Some(joints.to_vec()),
+    }
+}
+
+fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
+    let mut arm = valid.arm.clone();
+    // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.
+    if request.arm.is_none()
+        && let Some(r) = request.scenario.as_deref().and_then(crate::scenarios::find).and_then(|s| s.link_radius)
+    {
+        arm.link_radius = r;
+    }
+    arm
+}
+
+/// Plans `request` in arm mode.
+pub fn plan_arm_mode(
+    request: &PlanRequest,
+    valid: &Validated,
+    control: &mut RunControl<'_>,
+    started: Instant,
+    deadline: Option<Instant>,
+) -> Result<PlanResult, PlanError> {
+    let arm = arm_for(request, valid);
+    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance);
+    let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(&arm, q));
+    let start = resolve_joints(&arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
+    let goal = resolve_joints(&arm, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(&arm, &start)))?;
+    let settings = ArmSettings {
+        algorithm: request.algorithm,
+        population: request.population,
+        iterations: request.iterations,
+        waypoints: request.waypoints,
+        seed: request.seed,
+        deadline: deadline.zip(request.deadline_ms),
+        refine: request.refine,
+    };
+    let plan = plan_arm(&arm, &model, &start, &goal, &settings, control)?;
+    let delivered =
+        deliver(&arm, &model, &plan.joints, request.velocity_scaling, request.acceleration_scaling, request.dt)
+            .map_err(|message| PlanError::PlanningFailed {
+                details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
+                message,
+            })?;
+    let mut warnings = Vec::new();
+    if delivered.dt > request.dt {
+        warnings.push(super::Warning {
+            code: "DT_INCREASED".into(),
+            message: format!(
+                "the sample period grew from {} s to {:.6} s to keep within {} samples",
+                request.dt,
+                delivered.dt,
+                crate::limits::MAX_TRAJECTORY_POINTS
+            ),
+            details: json!({ "dt": request.dt, "dt_used": delivered.dt }),
+        });
+    }
+    let optimizer_path = joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free);
+    let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
+    Ok(PlanResult {
+        algorithm: request.algorithm,
+        seed: request.seed,
+        mode: Mode::Arm,
+        // Eq. (28) on the optimiser's own path: L + collision·L with collision 0 (certified).
+        fitness: optimizer_path.length,
+        optimizer_path,
+        path,
+        convergence: plan.curve,
+        evaluations: plan.evaluations,
+        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        trajectory: Some(delivered.trajectory),
+        tool_path: Some(delivered.tool_path),
+        warnings,
+        obstacles: valid.obstacles.clone(),
+    })
+}

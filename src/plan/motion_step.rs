@@ -1,0 +1,26 @@
+//! Point mode's last stage: follow the returned point path with the arm
+//! ([`crate::motion::follow`]) and fill `trajectory`, `tool_path` and `path.joints`, or say in
+//! `warnings` why the arm cannot follow it (with the numbers).
+
+use super::validate::Validated;
+use super::{PlanError, PlanRequest, PlanResult};
+use crate::motion::follow::{FollowSettings, follow_point_path};
+
+/// Attaches the arm's motion along `result.path` to `result`.
+pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
+    let settings = FollowSettings {
+        velocity_scaling: request.velocity_scaling,
+        acceleration_scaling: request.acceleration_scaling,
+        dt: request.dt,
+        clearance: request.clearance,
+    };
+    match follow_point_path(&valid.arm, &result.path.points, &valid.start, &valid.goal, &valid.obstacles, &settings) {
+        Ok(motion) => {
+            result.path.joints = Some(motion.joints);
+            result.trajectory = Some(motion.delivered.trajectory);
+            result.tool_path = Some(motion.delivered.tool_path);
+        }
+        Err(warning) => result.warnings.push(warning),
+    }
+    Ok(())
+}
