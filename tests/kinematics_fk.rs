@@ -92,10 +92,10 @@ fn random_configurations_match_a_straight_dh_product_in_both_conventions() {
             let want = straight_product(&arm, &q);
             let frames = joint_frames(&arm, &q);
             for f in [flange_frame(&arm, &q), chain.flange(&q), frames[6]] {
-                for i in 0..3 {
-                    assert!((f.origin[i] - want[i][3]).abs() < 1e-9, "{convention:?} {q:?}");
-                    for j in 0..3 {
-                        assert!((f.rotation[(i, j)] - want[i][j]).abs() < 1e-12);
+                for (i, row) in want.iter().take(3).enumerate() {
+                    assert!((f.origin[i] - row[3]).abs() < 1e-9, "{convention:?} {q:?}");
+                    for (j, &v) in row.iter().take(3).enumerate() {
+                        assert!((f.rotation[(i, j)] - v).abs() < 1e-12);
                     }
                 }
             }

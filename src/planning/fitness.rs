@@ -107,8 +107,16 @@ impl PointProblem {
 
     /// The paper's fitness (mm), eq. (28): `L + collision · L` with `collision` 0 or 100.
     pub fn paper_fitness(&self, x: &[Real]) -> Real {
-        let length = self.length(x);
-        if self.collision_free(x) { length } else { length + COLLISION_COEFFICIENT * length }
+        let mut length = 0.0;
+        let mut hit = false;
+        for i in 0..=self.waypoints {
+            let (a, b) = (self.point(x, i), self.point(x, i + 1));
+            length += norm(&[b[0] - a[0], b[1] - a[1], b[2] - a[2]]);
+            for ball in &self.balls {
+                hit |= closest(&a, &b, &ball.center).distance_squared < ball.hit_radius * ball.hit_radius;
+            }
+        }
+        if hit { length + COLLISION_COEFFICIENT * length } else { length }
     }
 
     /// The graded objective (mm): length plus [`PENALTY_WEIGHT`] × a Huber function of each
