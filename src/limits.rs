@@ -28,3 +28,5 @@ pub const MAX_DT: f64 = 1.0;
 pub const MAX_TRAJECTORY_POINTS: usize = 100_000;
 /// Largest coordinate magnitude accepted in a point or sphere (mm): ±100 m.
 pub const MAX_COORDINATE_MM: f64 = 100_000.0;
+/// Most IK solutions returned when every `±2π` variant is asked for.
+pub const MAX_IK_SOLUTIONS: usize = 512;

@@ -62,5 +62,5 @@ fn bound_lies_between_the_true_arc_and_the_chain_length() {
     let mut dq = [0.0; 6];
     dq[0] = 1.0;
     let b = bound.tool_movement(&dq);
-    assert!(b >= 174.0 && b <= 788.0 + 1e-9, "{b}");
+    assert!((174.0..=788.0 + 1e-9).contains(&b), "{b}");
 }

@@ -171,6 +171,10 @@ pub struct IkRequest {
     /// `auto` (default), `analytic` or `numeric`.
     #[serde(default)]
     pub method: IkMethod,
+    /// `nearest` (default): per branch, the `±2π` variant nearest the seed; `all`: every
+    /// variant inside the joint limits, nearest the seed first (at most 512).
+    #[serde(default)]
+    pub variants: crate::kinematics::ik::IkVariants,
 }
 
 /// Inverse kinematics: a tool pose → every joint solution within the limits.
@@ -193,8 +197,16 @@ pub async fn ik(
     let arm = request.arm.unwrap_or_default();
     arm.validate("arm").map_err(invalid)?;
     let target = request.pose.isometry()?;
-    let (seed, method) = (request.seed, request.method);
-    let result = state.on_pool(move || crate::kinematics::solve(&arm, &target, seed.as_deref(), method)).await?;
+    let (seed, method, variants) = (request.seed, request.method, request.variants);
+    let result = state
+        .on_pool(move || {
+            let mut result = crate::kinematics::solve(&arm, &target, seed.as_deref(), method)?;
+            if variants == crate::kinematics::ik::IkVariants::All {
+                crate::kinematics::ik::expand_variants(&mut result, &arm, seed.as_deref());
+            }
+            Ok::<_, crate::kinematics::KinematicsError>(result)
+        })
+        .await?;
     let result = result.map_err(invalid)?;
     if let (true, Some(why)) = (result.solutions.is_empty(), &result.unreachable) {
         return Err(ApiError::from(PlanError::NoIkSolution {

@@ -104,12 +104,11 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         }
     }
     match args.format {
-        BenchFormat::Markdown => print!("{}", report.to_markdown()),
-        BenchFormat::Csv => print!("{}", report.to_csv()),
+        BenchFormat::Markdown => super::print_text(report.to_markdown().trim_end()),
+        BenchFormat::Csv => super::print_text(report.to_csv().trim_end()),
         BenchFormat::Json => match report.rows_json() {
-            Ok(json) => println!("{json}"),
-            Err(e) => return super::fail(&format!("could not encode the table: {e}")),
+            Ok(json) => super::print_text(&json),
+            Err(e) => super::fail(&format!("could not encode the table: {e}")),
         },
     }
-    ExitCode::SUCCESS
 }

@@ -28,11 +28,19 @@ pub fn run(cli: Cli) -> ExitCode {
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> ExitCode {
     match serde_json::to_string_pretty(value) {
-        Ok(s) => {
-            println!("{s}");
-            ExitCode::SUCCESS
-        }
+        Ok(s) => print_text(&s),
         Err(e) => fail(&format!("could not encode the result: {e}")),
+    }
+}
+
+/// Writes `text` and a newline to stdout; a closed pipe (`eyrie fk | head`) is not an error.
+pub fn print_text(text: &str) -> ExitCode {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => fail(&format!("could not write the result: {e}")),
     }
 }
 

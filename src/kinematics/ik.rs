@@ -117,6 +117,35 @@ pub fn solve_with(
     })
 }
 
+/// How many `±2π` variants of each solution to return.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum IkVariants {
+    /// One per branch: the in-limit variant nearest the seed (what motion planning wants).
+    #[default]
+    Nearest,
+    /// Every `±2π` variant that fits the joint limits (MoveIt's UR plugin's behaviour), nearest
+    /// the seed first, at most [`crate::limits::MAX_IK_SOLUTIONS`].
+    All,
+}
+
+/// Replaces each solution by all of its `±2π` variants inside the joint limits and sorts the
+/// lot by distance to `seed` (or to the middle of the ranges), keeping the branch labels.
+pub fn expand_variants(result: &mut IkResult, arm: &ArmSpec, seed: Option<&[Real]>) {
+    use super::joint_wrap::{all_variants, distance_squared, mid_range};
+    let reference = seed.map_or_else(|| mid_range(&arm.joint_limits), <[Real]>::to_vec);
+    let max = crate::limits::MAX_IK_SOLUTIONS;
+    let mut all: Vec<(Real, IkSolution)> = Vec::new();
+    for s in &result.solutions {
+        for joints in all_variants(&s.joints, &arm.joint_limits, max) {
+            all.push((distance_squared(&joints, &reference), IkSolution { joints, branch: s.branch }));
+        }
+    }
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    all.truncate(max);
+    result.solutions = all.into_iter().map(|(_, s)| s).collect();
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,6 +177,24 @@ mod tests {
             let got = &r.best().expect("reachable").joints;
             assert!(got.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-6), "{method:?} {got:?}");
         }
+    }
+
+    #[test]
+    fn all_variants_reproduce_the_pose_and_fit_the_limits() {
+        let arm = ArmSpec::paper();
+        let q = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];
+        let target = tool_pose(&arm, &q);
+        let mut r = solve(&arm, &target, Some(&q), IkMethod::Analytic).expect("valid");
+        let branches = r.solutions.len();
+        expand_variants(&mut r, &arm, Some(&q));
+        // Limits of ±2π give every joint exactly two variants: 2^6 per branch.
+        assert_eq!(r.solutions.len(), branches * 64);
+        for s in &r.solutions {
+            assert!(arm.validate_joints("q", &s.joints).is_ok());
+            let got = tool_pose(&arm, &s.joints);
+            assert!((got.translation.vector - target.translation.vector).norm() < 1e-6);
+        }
+        assert!(r.solutions[0].joints.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9));
     }
 
     #[test]

@@ -52,9 +52,49 @@ pub fn distance_squared(a: &[Real], b: &[Real]) -> Real {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
+/// Every variant `q + 2πk` of each joint that fits its limit (rad), combined over the joints:
+/// the full set of equivalent configurations, in no particular order. Stops at `max` entries.
+pub fn all_variants(q: &[Real], limits: &[JointLimit], max: usize) -> Vec<Vec<Real>> {
+    const EPS: Real = 1e-12;
+    let per_joint: Vec<Vec<Real>> = q
+        .iter()
+        .zip(limits)
+        .map(|(&qi, l)| {
+            let k_lo = ((l.min - EPS - qi) / TAU).ceil() as i64;
+            let k_hi = ((l.max + EPS - qi) / TAU).floor() as i64;
+            (k_lo..=k_hi).map(|k| (qi + TAU * k as Real).clamp(l.min, l.max)).collect()
+        })
+        .collect();
+    let mut out: Vec<Vec<Real>> = vec![Vec::with_capacity(q.len())];
+    for options in &per_joint {
+        let mut next = Vec::with_capacity((out.len() * options.len()).min(max));
+        'grow: for prefix in &out {
+            for &v in options {
+                if next.len() == max {
+                    break 'grow;
+                }
+                let mut row = prefix.clone();
+                row.push(v);
+                next.push(row);
+            }
+        }
+        out = next;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_variants_enumerates_every_in_limit_combination() {
+        let limits = [FULL, JointLimit { min: -0.5, max: 0.5 }];
+        let v = all_variants(&[1.0, 0.2], &limits, 100);
+        assert_eq!(v.len(), 2, "{v:?}");
+        assert!(v.iter().any(|q| (q[0] - (1.0 - TAU)).abs() < 1e-12 && (q[1] - 0.2).abs() < 1e-12));
+        assert_eq!(all_variants(&[1.0, 2.0], &[FULL, FULL], 3).len(), 3);
+    }
 
     const FULL: JointLimit = JointLimit { min: -TAU, max: TAU };
 

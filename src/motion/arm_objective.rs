@@ -59,13 +59,7 @@ impl Score {
 impl<'a> ArmObjective<'a> {
     /// The search over `waypoints` joint vectors between `start` and `goal` (rad), each within
     /// `SEARCH_HALF_WIDTH` of the straight line and within the joint limits.
-    pub fn new(
-        arm: &ArmSpec,
-        model: &'a CollisionModel,
-        start: &[Real],
-        goal: &[Real],
-        waypoints: usize,
-    ) -> Self {
+    pub fn new(arm: &ArmSpec, model: &'a CollisionModel, start: &[Real], goal: &[Real], waypoints: usize) -> Self {
         let n = start.len();
         let mut lower = Vec::with_capacity(n * waypoints);
         let mut upper = Vec::with_capacity(n * waypoints);

@@ -9,7 +9,8 @@
 //!    [`STALL_IMPROVEMENT`] over the last [`STALL_ITERATIONS`] iterations.
 //! 4. The best path is certified edge by edge ([`certify_path`]). If it fails, the search is
 //!    repeated (at most [`ATTEMPTS`] times, seed + attempt) with finer coarse sampling and a
-//!    wider margin; if none certifies, `PLANNING_FAILED`.
+//!    wider margin; if none certifies, `PLANNING_FAILED`. A search other than the last also
+//!    makes way for the next when it has found nothing coarse-free in [`GIVE_UP_ITERATIONS`].
 //! 5. Refinement (when `refine`): greedy shortcutting, keeping only certified edges.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -34,6 +35,9 @@ pub const STALL_ITERATIONS: usize = 5;
 pub const STALL_IMPROVEMENT: Real = 0.01;
 /// Searches run before giving up (seed, seed + 1, …), each with finer coarse sampling.
 pub const ATTEMPTS: usize = 3;
+/// Iterations after which a search that is not the last one, with no coarse-free path yet,
+/// makes way for the next (one more waypoint, another seed).
+pub const GIVE_UP_ITERATIONS: usize = 30;
 
 /// How to search.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,19 +132,11 @@ pub fn plan_arm(
         objective.step_mm /= (1 << attempt) as Real;
         objective.margin *= (attempt + 1) as Real;
         let mut rng = StdRng::seed_from_u64(settings.seed.wrapping_add(attempt as u64));
-        let outcome = run_with_stall_stop(optimizer.as_ref(), &objective, settings, &mut rng, control)?;
+        let last = attempt + 1 == ATTEMPTS;
+        let outcome = run_with_stall_stop(optimizer.as_ref(), &objective, settings, last, &mut rng, control)?;
         evaluations += outcome.evaluations;
         let path = objective.path(&outcome.best);
-        let tc = Instant::now();
-        let cert = certify_path(model, &bound, &path);
-        eprintln!(
-            "DBG attempt {attempt} best {:.1} evals {} cert {:?} in {:?}",
-            outcome.best_value,
-            outcome.evaluations,
-            cert,
-            tc.elapsed()
-        );
-        match cert {
+        match certify_path(model, &bound, &path) {
             Ok(clearance) => {
                 let joints = if settings.refine { shortcut(model, &bound, &path) } else { path.clone() };
                 let min_clearance = if settings.refine {
@@ -177,11 +173,13 @@ pub fn plan_arm(
 }
 
 /// Runs `optimizer`, forwarding progress to `control`, stopping early once the best is free
-/// and has stalled; maps a user cancel or the deadline to errors.
+/// and has stalled (or, unless `last`, when nothing free turned up within
+/// [`GIVE_UP_ITERATIONS`]); maps a user cancel or the deadline to errors.
 fn run_with_stall_stop(
     optimizer: &dyn Optimizer,
     objective: &ArmObjective<'_>,
     settings: &ArmSettings,
+    last: bool,
     rng: &mut StdRng,
     control: &mut RunControl<'_>,
 ) -> Result<crate::planning::Outcome, PlanError> {
@@ -195,7 +193,8 @@ fn run_with_stall_stop(
                 && p.best_fitness < COLLISION_OFFSET
                 && history[history.len() - 1 - STALL_ITERATIONS] - p.best_fitness
                     < STALL_IMPROVEMENT * p.best_fitness.abs();
-            if stalled || control.cancelled() {
+            let hopeless = !last && history.len() >= GIVE_UP_ITERATIONS && p.best_fitness >= COLLISION_OFFSET;
+            if stalled || hopeless || control.cancelled() {
                 stop.store(true, Ordering::Relaxed);
             }
         };

@@ -33,7 +33,8 @@ pub fn resolve_joints(
         return Ok(q.clone());
     }
     let position = endpoint.position.ok_or_else(|| PlanError::invalid(which, "needs `joints` or `position`"))?;
-    let rotation = endpoint.quaternion.map(quaternion).or(orientation).unwrap_or_else(|| quaternion(DEFAULT_QUATERNION));
+    let rotation =
+        endpoint.quaternion.map(quaternion).or(orientation).unwrap_or_else(|| quaternion(DEFAULT_QUATERNION));
     let target = Iso3::from_parts(Vec3::from(position).into(), rotation);
     let result = ik::solve(arm, &target, seed, IkMethod::Auto)?;
     if result.solutions.is_empty() {

@@ -117,7 +117,9 @@ pub fn follow_point_path(
             if jump > MAX_JOINT_JUMP {
                 return Err(warning(
                     "BRANCH_DISCONTINUITY",
-                    format!("joint {joint} would jump {jump:.3} rad at {s:.1} mm along the path (limit {MAX_JOINT_JUMP} rad)"),
+                    format!(
+                        "joint {joint} would jump {jump:.3} rad at {s:.1} mm along the path (limit {MAX_JOINT_JUMP} rad)"
+                    ),
                     json!({ "joint": joint, "jump_rad": jump, "along_mm": s, "point": p }),
                 ));
             }
@@ -129,7 +131,11 @@ pub fn follow_point_path(
         let contact = model.closest_contact(&joints[edge + 1]);
         return Err(warning(
             "LINK_COLLISION",
-            format!("the arm cannot follow the path: between {:.1} and {:.1} mm along it {check:?}", dense[edge].1, dense[edge + 1].1),
+            format!(
+                "the arm cannot follow the path: between {:.1} and {:.1} mm along it {check:?}",
+                dense[edge].1,
+                dense[edge + 1].1
+            ),
             json!({ "along_mm": dense[edge].1, "contact": format!("{contact:?}"), "check": format!("{check:?}") }),
         ));
     }

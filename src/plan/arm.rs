@@ -102,7 +102,8 @@ pub fn plan_arm_mode(
             details: json!({ "dt": request.dt, "dt_used": delivered.dt }),
         });
     }
-    let optimizer_path = joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free);
+    let optimizer_path =
+        joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free);
     let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
     Ok(PlanResult {
         algorithm: request.algorithm,
