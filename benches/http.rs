@@ -96,7 +96,9 @@ fn overload_latency(c: &mut Criterion) {
     let client = reqwest::Client::new();
     // Occupy the only worker with a task that waits on a gate, so every plan request is refused.
     let (gate, wait) = std::sync::mpsc::channel::<()>();
-    let occupy = Box::new(move || drop(wait.recv()));
+    let occupy = Box::new(move || {
+        let _ = wait.recv();
+    });
     state.jobs.pool().try_submit(std::sync::Arc::default(), occupy).expect("an idle pool takes a task");
     while state.jobs.pool().stats().busy < workers {
         std::thread::sleep(Duration::from_millis(5));

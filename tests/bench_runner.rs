@@ -113,7 +113,7 @@ fn a_bad_spec_names_its_field() {
     );
     let twice = BenchSpec { algorithms: vec![Algorithm::De, Algorithm::De], ..base.clone() };
     assert_eq!(field(twice).as_deref(), Some("algorithms[1]"));
-    assert_eq!(field(BenchSpec { algorithms: vec![], ..base.clone() }).as_deref(), Some("algorithms"));
+    assert_eq!(field(BenchSpec { algorithms: vec![], ..base }).as_deref(), Some("algorithms"));
     // 4 × 6 × 100 runs of 200 × 201 = 96,480,000 evaluations: over the bench cap.
     let huge = BenchSpec { runs: 100, iterations: 200, population: 200, ..BenchSpec::default() };
     assert!(huge.total_runs() as u64 * huge.evaluations_per_run() > eyrie::limits::MAX_BENCH_EVALUATIONS);
