@@ -75,6 +75,7 @@ pub async fn submit(
     }
     validate(&request)?;
     let metrics = state.metrics.clone();
+    let view = JobView { arm: request.arm.clone(), ..JobView::queued(JobKind::Plan) };
     let work: JobWork = Box::new(move |ctx| {
         let mut observer = |p: &Progress| ctx.report(p);
         let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));
@@ -82,7 +83,7 @@ pub async fn submit(
             .map(|r| JobOutput::Plan(Box::new(r)))
             .map_err(|e| ErrorDetail::from(&e))
     });
-    let view = state.jobs.submit(JobKind::Plan, work)?;
+    let view = state.jobs.submit_view(view, work)?;
     Ok(accepted(&view))
 }
 

@@ -56,13 +56,10 @@ fn missing(message: String, reason: &str) -> ApiError {
     })
 }
 
-/// The SVG of `figure` for a plan result.
-fn plan_figure(result: &PlanResult, figure: Figure) -> Result<String, ApiError> {
+/// The SVG of `figure` for a plan result planned with `arm` (the paper's when `None`).
+fn plan_figure(result: &PlanResult, arm: Option<&ArmSpec>, figure: Figure) -> Result<String, ApiError> {
     let drawn = match figure {
-        Figure::Convergence => {
-            let title = format!("Convergence of {} (seed {})", result.algorithm.as_str().to_uppercase(), result.seed);
-            plots::convergence_svg(&title, &[plots::plan_curve(result)])
-        }
+        Figure::Convergence => plots::plan_convergence_svg(result),
         Figure::Path => plots::path_svg(result, &result.obstacles),
         Figure::Joints => {
             let Some(trajectory) = &result.trajectory else {
@@ -70,10 +67,7 @@ fn plan_figure(result: &PlanResult, figure: Figure) -> Result<String, ApiError> 
                 let why = if why.is_empty() { String::new() } else { format!(": {}", why.join("; ")) };
                 return Err(missing(format!("this plan has no trajectory, so no joints figure{why}"), "NO_TRAJECTORY"));
             };
-            let names = &trajectory.joint_names;
-            let arm = ArmSpec::paper();
-            let arm = if arm.dof() == names.len() { arm } else { limitless(names.len()) };
-            plots::joints_svg(trajectory, &arm)
+            plots::joints_svg(trajectory, &plots::limits_arm(arm, trajectory.joint_names.len()))
         }
     };
     drawn.map_err(|e| ApiError::internal(&format!("plot: {e}")))
@@ -97,16 +91,6 @@ fn bench_figure(report: &BenchReport, figure: Figure, scenario: Option<&str>) ->
         return Err(missing(message, "UNKNOWN_SCENARIO"));
     };
     plots::convergence_svg(&plots::bench_title(name), curves).map_err(|e| ApiError::internal(&format!("plot: {e}")))
-}
-
-/// An arm description used only for its limits when the plan's arm is not the paper's: no
-/// limits to draw, so every limit is infinite (and skipped by the figure's range).
-fn limitless(dof: usize) -> ArmSpec {
-    let mut arm = ArmSpec::paper();
-    arm.joint_limits = vec![crate::kinematics::JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof];
-    arm.max_velocity = vec![f64::INFINITY; dof];
-    arm.max_acceleration = vec![f64::INFINITY; dof];
-    arm
 }
 
 /// A finished job's figure as SVG.
@@ -141,7 +125,7 @@ pub async fn figure(
         return Err(missing(message, "NOT_FINISHED"));
     };
     let svg = match output {
-        JobOutput::Plan(result) => plan_figure(result, figure)?,
+        JobOutput::Plan(result) => plan_figure(result, job.arm.as_ref(), figure)?,
         JobOutput::Benchmark(report) => bench_figure(report, figure, params.scenario.as_deref())?,
     };
     Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())

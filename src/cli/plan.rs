@@ -1,6 +1,8 @@
 //! `eyrie plan --request FILE` (or `-` for stdin): plans one request and prints the plan
 //! result JSON, the same document the API returns. Errors go to stderr as
-//! `{"error": {code, message, field, details}}` with exit code 2.
+//! `{"error": {code, message, field, details}}` with exit code 2. With `--plots DIR` it also
+//! writes the figures `/v1/jobs/{id}/plots/*.svg` serves: `convergence.svg`, `path.svg` and,
+//! when the plan has a trajectory, `joints.svg`.
 
 use std::io::Read;
 use std::process::ExitCode;
@@ -16,6 +18,10 @@ pub struct PlanArgs {
     /// The plan request JSON: a file path, or `-` for stdin.
     #[arg(long, short = 'r')]
     pub request: String,
+    /// Also write the plan's figures (`convergence.svg`, `path.svg`, `joints.svg` when there is
+    /// a trajectory) into this folder, created when missing.
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<std::path::PathBuf>,
 }
 
 /// Prints `error` as the API's error document on stderr and returns exit code 2.
@@ -43,8 +49,19 @@ fn read_request(source: &str) -> Result<PlanRequest, PlanError> {
 
 /// Runs `eyrie plan`.
 pub fn run(args: &PlanArgs) -> ExitCode {
-    match read_request(&args.request).and_then(|r| execute(&r, &mut RunControl::none())) {
-        Ok(result) => super::print_json(&result),
-        Err(e) => fail(&e),
+    let request = match read_request(&args.request) {
+        Ok(request) => request,
+        Err(e) => return fail(&e),
+    };
+    let result = match execute(&request, &mut RunControl::none()) {
+        Ok(result) => result,
+        Err(e) => return fail(&e),
+    };
+    if let Some(dir) = &args.plots {
+        match crate::plots::write_plan_plots(dir, &result, request.arm.as_ref()) {
+            Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
+            Err(e) => return super::fail(&e.to_string()),
+        }
     }
+    super::print_json(&result)
 }

@@ -6,6 +6,7 @@ use utoipa::ToSchema;
 use uuid::Uuid;
 
 use crate::error_code::ErrorCode;
+use crate::kinematics::ArmSpec;
 use crate::plan::{PlanError, PlanResult};
 use crate::planning::bench::BenchReport;
 use crate::planning::optimizer::Progress;
@@ -200,6 +201,10 @@ pub struct JobView {
     pub error: Option<ErrorDetail>,
     /// Where to follow or cancel it.
     pub links: JobLinks,
+    /// The arm a plan job's request gave (absent for the paper's Table 1 arm), kept so that
+    /// `/v1/jobs/{id}/plots/joints.svg` draws that arm's limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<ArmSpec>,
 }
 
 impl JobView {
@@ -217,10 +222,11 @@ impl JobView {
             result: None,
             error: None,
             links: JobLinks::of(id),
+            arm: None,
         }
     }
 
-    /// The view without its result, for listings.
+    /// The view without its result (or arm), for listings.
     pub fn summary(&self) -> JobView {
         JobView {
             id: self.id,
@@ -233,6 +239,7 @@ impl JobView {
             result: None,
             error: self.error.clone(),
             links: self.links.clone(),
+            arm: None,
         }
     }
 }

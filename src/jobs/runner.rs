@@ -131,7 +131,11 @@ impl JobRunner {
 
     /// Accepts a job: stores it as `queued`, then queues `work`. On refusal nothing is kept.
     pub fn submit(&self, kind: JobKind, work: JobWork) -> Result<Arc<JobView>, EnqueueError> {
-        let view = JobView::queued(kind);
+        self.submit_view(JobView::queued(kind), work)
+    }
+
+    /// Like [`JobRunner::submit`], for a `queued` view the caller prepared (e.g. with its `arm`).
+    pub fn submit_view(&self, view: JobView, work: JobWork) -> Result<Arc<JobView>, EnqueueError> {
         let id = view.id;
         let cancel = Arc::new(AtomicBool::new(false));
         self.store.insert(view, cancel.clone())?;

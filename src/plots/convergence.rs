@@ -30,6 +30,12 @@ pub fn plan_curve(result: &PlanResult) -> ConvergenceCurve {
     ConvergenceCurve { label: result.algorithm.as_str().to_uppercase(), mean: result.convergence.clone(), band: None }
 }
 
+/// The convergence figure of one plan: its optimiser's best fitness after each iteration.
+pub fn plan_convergence_svg(result: &PlanResult) -> Result<String, PlotError> {
+    let title = format!("Convergence of {} (seed {})", result.algorithm.as_str().to_uppercase(), result.seed);
+    convergence_svg(&title, &[plan_curve(result)])
+}
+
 /// A bench's curves grouped by scenario, in the report's order: for each scenario, one curve
 /// per algorithm with its mean over runs and the best-to-worst band.
 pub fn bench_curves(report: &BenchReport) -> Vec<(String, Vec<ConvergenceCurve>)> {

@@ -4,8 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::convergence::{bench_curves, bench_title};
-use super::{PlotError, convergence_svg, joints_svg, path_svg, plan_curve};
-use crate::geometry::Sphere;
+use super::{PlotError, convergence_svg, joints_svg, limits_arm, path_svg, plan_convergence_svg};
 use crate::kinematics::ArmSpec;
 use crate::plan::PlanResult;
 use crate::planning::bench::BenchReport;
@@ -20,21 +19,17 @@ fn write(dir: &Path, name: &str, svg: &str) -> Result<PathBuf, PlotError> {
     Ok(path)
 }
 
-/// Writes `convergence.svg`, `path.svg` and, when the plan has a trajectory, `joints.svg` for
-/// `result` (planned among `spheres` with `arm`) into `dir`; returns the files written.
-pub fn write_plan_plots(
-    dir: &Path,
-    result: &PlanResult,
-    spheres: &[Sphere],
-    arm: &ArmSpec,
-) -> Result<Vec<PathBuf>, PlotError> {
-    let title = format!("Convergence of {} (seed {})", result.algorithm.as_str().to_uppercase(), result.seed);
+/// Writes `convergence.svg`, `path.svg` (among `result.obstacles`) and, when the plan has a
+/// trajectory, `joints.svg` (with the limits of `arm`, the request's arm; the paper's when
+/// `None`) for `result` into `dir`; returns the files written.
+pub fn write_plan_plots(dir: &Path, result: &PlanResult, arm: Option<&ArmSpec>) -> Result<Vec<PathBuf>, PlotError> {
     let mut written = vec![
-        write(dir, "convergence.svg", &convergence_svg(&title, &[plan_curve(result)])?)?,
-        write(dir, "path.svg", &path_svg(result, spheres)?)?,
+        write(dir, "convergence.svg", &plan_convergence_svg(result)?)?,
+        write(dir, "path.svg", &path_svg(result, &result.obstacles)?)?,
     ];
     if let Some(trajectory) = &result.trajectory {
-        written.push(write(dir, "joints.svg", &joints_svg(trajectory, arm)?)?);
+        let arm = limits_arm(arm, trajectory.joint_names.len());
+        written.push(write(dir, "joints.svg", &joints_svg(trajectory, &arm)?)?);
     }
     Ok(written)
 }

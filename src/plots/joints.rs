@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::PlotError;
 use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
-use crate::kinematics::ArmSpec;
+use crate::kinematics::{ArmSpec, JointLimit};
 use crate::motion::Trajectory;
 
 /// Figure size (px).
@@ -51,6 +51,22 @@ impl Quantity {
             Quantity::Velocity => arm.max_velocity.get(j).map(|&v| (-v, v)),
             Quantity::Acceleration => arm.max_acceleration.get(j).map(|&a| (-a, a)),
         }
+    }
+}
+
+/// The arm whose limits the joints figure draws for a trajectory of `dof` joints: `arm` (the
+/// paper's Table 1 arm when `None`) when it has `dof` joints, else an arm without limits (every
+/// limit infinite, so none is drawn).
+pub fn limits_arm(arm: Option<&ArmSpec>, dof: usize) -> ArmSpec {
+    let arm = arm.cloned().unwrap_or_else(ArmSpec::paper);
+    if arm.dof() == dof {
+        return arm;
+    }
+    ArmSpec {
+        joint_limits: vec![JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof],
+        max_velocity: vec![f64::INFINITY; dof],
+        max_acceleration: vec![f64::INFINITY; dof],
+        ..arm
     }
 }
 
