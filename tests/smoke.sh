@@ -112,7 +112,7 @@ expect "POST /v1/jobs (a long job) -> 202 with links" 202 '(.id | length) == 36 
 JOB=$(jq -r '.id // empty' <<<"$BODY")
 req GET "/v1/jobs/$JOB"
 expect "GET /v1/jobs/{id} polls it" 200 "(.status == \"queued\" or .status == \"running\") and .id == \"$JOB\""
-curl -sS -N --max-time 3 -H 'Accept: text/event-stream' \
+curl -sS -N --max-time 0.7 -H 'Accept: text/event-stream' \
     ${EYRIE_API_TOKEN:+-H "Authorization: Bearer $EYRIE_API_TOKEN"} \
     "$BASE_URL/v1/jobs/$JOB/events" >"$WORK/events" 2>/dev/null
 if grep -q '^data:' "$WORK/events"; then

@@ -2,7 +2,8 @@
 //! result JSON, the same document the API returns. Errors go to stderr as
 //! `{"error": {code, message, field, details}}` with exit code 2. With `--plots DIR` it also
 //! writes the figures `/v1/jobs/{id}/plots/*.svg` serves: `convergence.svg`, `path.svg` and,
-//! when the plan has a trajectory, `joints.svg`.
+//! when the plan has a trajectory, `joints.svg` (a figure that cannot be written: `eyrie: …` on
+//! stderr, exit code 2).
 
 use std::io::Read;
 use std::process::ExitCode;

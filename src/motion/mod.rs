@@ -3,11 +3,13 @@
 
 pub mod arm_objective;
 pub mod arm_plan;
+pub mod blend;
 pub mod certificate;
 pub mod collision;
 pub mod deliver;
 pub mod endpoint;
 pub mod follow;
+pub mod phase;
 pub mod timing;
 pub mod trajectory;
 pub mod verify;

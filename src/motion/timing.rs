@@ -1,21 +1,27 @@
-//! Time parameterisation of a joint polyline under per-joint velocity and acceleration limits.
+//! Time parameterisation of a joint polyline under per-joint velocity and acceleration limits,
+//! `v_j = max_velocity_j · velocity_scaling`, `a_j = max_acceleration_j · acceleration_scaling`.
 //!
-//! **Method.** Each straight joint motion `q_a → q_b` is timed as one synchronised
-//! trapezoid in its own path parameter `s ∈ [0, 1]`, `q = q_a + s Δq`: the speed limit is
-//! `ṡ ≤ V = min_j v_j / |Δq_j|` and the acceleration limit `|s̈| ≤ A = min_j a_j / |Δq_j|`,
-//! with `v_j = max_velocity_j · velocity_scaling`, `a_j = max_acceleration_j ·
-//! acceleration_scaling`. Accelerate at `A`, cruise at `V` (when it is reached), decelerate at
-//! `A`, coming to rest at every waypoint. Velocity is continuous (zero at the waypoints),
-//! acceleration is piecewise constant and bounded, and the motion stays exactly on the
-//! certified polyline.
+//! **Blended, near time-optimal ([`time_path_blended`]).** TOTG-style (Kunz & Stilman 2012):
+//! the polyline's corners are replaced by circular blends at most `max_deviation` rad from them
+//! ([`super::blend`]), and the speed along the blended path is the phase-plane time-optimal
+//! profile under the box bounds ([`super::phase`], TOPP-RA-style reachability on a fine grid).
+//! The motion keeps moving through corners, so it is faster than stopping at each of them; it
+//! leaves the certified polyline by up to `max_deviation`, so [`super::deliver`] re-verifies
+//! it and falls back to the exact polyline timing when the check fails.
 //!
-//! **Why it is near time-optimal.** Any timing that follows a polyline exactly must stop at
-//! each corner (its tangent jumps there, so a non-zero speed would need an infinite
-//! acceleration), and between corners the bang-coast-bang profile is the minimum-time rest-to-
-//! rest motion under these bounds. So this is the time-optimal timing *of the given path*,
-//! what TOPP-RA or TOTG with zero blend radius return. Those methods go faster only by
-//! leaving the path through blends; after shortcutting, arm-mode paths have few corners.
+//! **Exact polyline, stop at corners ([`time_path`]).** Each straight joint motion
+//! `q_a → q_b` is timed as one synchronised trapezoid in its own path parameter `s ∈ [0, 1]`,
+//! `q = q_a + s Δq`: the speed limit is `ṡ ≤ V = min_j v_j / |Δq_j|` and the acceleration limit
+//! `|s̈| ≤ A = min_j a_j / |Δq_j|`. Accelerate at `A`, cruise at `V` (when it is reached),
+//! decelerate at `A`, coming to rest at every waypoint. Velocity is continuous (zero at the
+//! waypoints), acceleration is piecewise constant and bounded, and the motion stays exactly on
+//! the certified polyline. Any timing that follows a polyline exactly must stop at each corner
+//! (its tangent jumps there), and between corners the bang-coast-bang profile is the
+//! minimum-time rest-to-rest motion, so this is the time-optimal timing *of the given path*
+//! (TOTG with zero blend radius); it is the fallback.
 
+use super::blend::{BlendedPath, Jet};
+use super::phase::Profile;
 use crate::math::Real;
 use crate::motion::{Trajectory, TrajectoryPoint};
 
@@ -53,10 +59,28 @@ impl Piece {
     }
 }
 
-/// A time-parameterised joint polyline, evaluated analytically.
+/// Which timing a [`TimedPath`] holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimingMethod {
+    /// Exact polyline, at rest at every waypoint ([`time_path`]).
+    Polyline,
+    /// Circular blends at most `max_deviation` (rad) from the corners ([`time_path_blended`]).
+    Blended {
+        /// Largest distance of a blend from its corner (rad, joint-space Euclidean).
+        max_deviation: Real,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Kind {
+    Polyline(Vec<Piece>),
+    Blended { path: Box<BlendedPath>, profile: Box<Profile>, max_deviation: Real },
+}
+
+/// A time-parameterised joint path, evaluated analytically.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedPath {
-    pieces: Vec<Piece>,
+    kind: Kind,
     end: Vec<Real>,
     duration: Real,
 }
@@ -79,6 +103,72 @@ pub enum TimingError {
     /// The path has no point.
     #[error("the path is empty")]
     Empty,
+    /// The blended speed profile came to rest before the goal.
+    #[error("the speed profile stalls at arc length {s} rad")]
+    Stalled {
+        /// Arc length along the blended path (rad).
+        s: Real,
+    },
+    /// The blended speed profile breaks a limit (its own check, before sampling).
+    #[error("at arc length {s} rad, joint {joint}: {quantity} {value} outside the limit {limit}")]
+    Limit {
+        /// Arc length along the blended path (rad).
+        s: Real,
+        /// Joint index.
+        joint: usize,
+        /// `velocity` or `acceleration`.
+        quantity: &'static str,
+        /// The value (rad/s or rad/s²).
+        value: Real,
+        /// The limit (same unit).
+        limit: Real,
+    },
+}
+
+/// Scaled limits `(v, a)` (rad/s, rad/s²), checked positive and finite.
+fn scaled_limits(
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+) -> Result<(Vec<Real>, Vec<Real>), TimingError> {
+    let vmax: Vec<Real> = max_velocity.iter().map(|v| v * velocity_scaling).collect();
+    let amax: Vec<Real> = max_acceleration.iter().map(|a| a * acceleration_scaling).collect();
+    for (joint, (&velocity, &acceleration)) in vmax.iter().zip(&amax).enumerate() {
+        if !(velocity > 0.0 && acceleration > 0.0 && velocity.is_finite() && acceleration.is_finite()) {
+            return Err(TimingError::BadLimit { joint, velocity, acceleration });
+        }
+    }
+    Ok((vmax, amax))
+}
+
+/// Times `path` (rad) along circular blends at most `max_deviation` (rad) from its corners, with
+/// the phase-plane time-optimal speed profile under the scaled limits (see the module doc).
+/// Returns the exact polyline timing ([`time_path`]) instead when that is at least as fast (no
+/// corner could be blended, or the path is a single segment).
+pub fn time_path_blended(
+    path: &[Vec<Real>],
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+    max_deviation: Real,
+) -> Result<TimedPath, TimingError> {
+    let polyline = time_path(path, max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
+    let blended = BlendedPath::new(path, max_deviation);
+    if blended.arcs() == 0 && blended.pieces().iter().all(|p| p.stop_at_end) {
+        return Ok(polyline);
+    }
+    let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
+    let profile = Profile::solve(&blended, &vmax, &amax)?;
+    if profile.duration() >= polyline.duration {
+        return Ok(polyline);
+    }
+    Ok(TimedPath {
+        duration: profile.duration(),
+        end: polyline.end,
+        kind: Kind::Blended { path: Box::new(blended), profile: Box::new(profile), max_deviation },
+    })
 }
 
 /// Times `path` (rad, start and goal included) under `max_velocity`·`velocity_scaling` and
@@ -91,13 +181,7 @@ pub fn time_path(
     acceleration_scaling: Real,
 ) -> Result<TimedPath, TimingError> {
     let end = path.last().ok_or(TimingError::Empty)?.clone();
-    let vmax: Vec<Real> = max_velocity.iter().map(|v| v * velocity_scaling).collect();
-    let amax: Vec<Real> = max_acceleration.iter().map(|a| a * acceleration_scaling).collect();
-    for (joint, (&velocity, &acceleration)) in vmax.iter().zip(&amax).enumerate() {
-        if !(velocity > 0.0 && acceleration > 0.0 && velocity.is_finite() && acceleration.is_finite()) {
-            return Err(TimingError::BadLimit { joint, velocity, acceleration });
-        }
-    }
+    let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let mut pieces = Vec::with_capacity(path.len().saturating_sub(1));
     let mut t0 = 0.0;
     for w in path.windows(2) {
@@ -117,7 +201,7 @@ pub fn time_path(
         t0 += piece.duration();
         pieces.push(piece);
     }
-    Ok(TimedPath { pieces, end, duration: t0 })
+    Ok(TimedPath { kind: Kind::Polyline(pieces), end, duration: t0 })
 }
 
 impl TimedPath {
@@ -126,24 +210,57 @@ impl TimedPath {
         self.duration
     }
 
-    /// Positions (rad), velocities (rad/s) and accelerations (rad/s²) at time `t` (s).
-    pub fn sample(&self, t: Real) -> TrajectoryPoint {
-        let idx = self.pieces.partition_point(|p| p.t0 + p.duration() <= t);
-        let Some(p) = self.pieces.get(idx) else {
-            let zeros = vec![0.0; self.end.len()];
-            return TrajectoryPoint {
-                time_from_start: t,
-                positions: self.end.clone(),
-                velocities: zeros.clone(),
-                accelerations: zeros,
-            };
-        };
-        let (s, ds, dds) = p.profile(t - p.t0);
+    /// Which timing this is.
+    pub fn method(&self) -> TimingMethod {
+        match self.kind {
+            Kind::Polyline(_) => TimingMethod::Polyline,
+            Kind::Blended { max_deviation, .. } => TimingMethod::Blended { max_deviation },
+        }
+    }
+
+    fn at_rest(&self, t: Real) -> TrajectoryPoint {
+        let zeros = vec![0.0; self.end.len()];
         TrajectoryPoint {
             time_from_start: t,
-            positions: p.start.iter().zip(&p.delta).map(|(a, d)| a + s * d).collect(),
-            velocities: p.delta.iter().map(|d| ds * d).collect(),
-            accelerations: p.delta.iter().map(|d| dds * d).collect(),
+            positions: self.end.clone(),
+            velocities: zeros.clone(),
+            accelerations: zeros,
+        }
+    }
+
+    /// Positions (rad), velocities (rad/s) and accelerations (rad/s²) at time `t` (s).
+    pub fn sample(&self, t: Real) -> TrajectoryPoint {
+        if t >= self.duration {
+            return self.at_rest(t);
+        }
+        match &self.kind {
+            Kind::Polyline(pieces) => {
+                let idx = pieces.partition_point(|p| p.t0 + p.duration() <= t);
+                let Some(p) = pieces.get(idx) else {
+                    return self.at_rest(t);
+                };
+                let (s, ds, dds) = p.profile(t - p.t0);
+                TrajectoryPoint {
+                    time_from_start: t,
+                    positions: p.start.iter().zip(&p.delta).map(|(a, d)| a + s * d).collect(),
+                    velocities: p.delta.iter().map(|d| ds * d).collect(),
+                    accelerations: p.delta.iter().map(|d| dds * d).collect(),
+                }
+            }
+            Kind::Blended { path, profile, .. } => {
+                let (piece, sigma, ds, dds) = profile.state(t);
+                let Some(piece) = path.pieces().get(piece) else {
+                    return self.at_rest(t);
+                };
+                let mut jet = Jet::default();
+                piece.eval(sigma, &mut jet);
+                TrajectoryPoint {
+                    time_from_start: t,
+                    velocities: jet.dq.iter().map(|d| d * ds).collect(),
+                    accelerations: jet.dq.iter().zip(&jet.ddq).map(|(d, dd)| d * dds + dd * ds * ds).collect(),
+                    positions: jet.q,
+                }
+            }
         }
     }
 
