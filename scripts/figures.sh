@@ -1,35 +1,37 @@
 #!/usr/bin/env bash
-# Regenerates the README's figures under docs/ for the paper's four-sphere scenario:
-#   docs/path.svg and docs/convergence.svg (and docs/joints.svg when the plan has a
-#   trajectory) from one IGEO plan job, fetched from /v1/jobs/{id}/plots/*.svg of a service
-#   this script starts on a free loopback port; docs/bench-convergence.svg from
-#   `eyrie bench --plots` over all six algorithms, 10 runs each.
-# Usage: bash scripts/figures.sh   (EYRIE_BIN overrides target/release/eyrie)
+# Regenerates every figure of the README under docs/ with the CLI verbs:
+#   docs/path.svg, docs/convergence.svg   `eyrie plan --plots` on paper/four (IGEO, seed 1)
+#   docs/joints.svg, docs/arm-path.svg    `eyrie plan --plots` on arm/a3 (arm mode, seed 1): the
+#                                         paper's point-mode goal is out of the arm's reach, so
+#                                         paper/four has no trajectory to draw
+#   docs/bench-convergence.svg            `eyrie bench --plots` on paper/four, six algorithms,
+#                                         10 runs each
+# These are the files GET /v1/jobs/{id}/plots/*.svg serves for the same requests.
+# Usage: bash scripts/figures.sh   (EYRIE_BIN=path uses that binary instead of building)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [[ -z "${EYRIE_BIN:-}" ]]; then
+    cargo build --release --bin eyrie
+fi
 BIN=${EYRIE_BIN:-target/release/eyrie}
-[[ -x "$BIN" ]] || cargo build --release --bin eyrie
 mkdir -p docs
 TMP=$(mktemp -d)
-PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-EYRIE_BIND="127.0.0.1:$PORT" RUST_LOG=warn "$BIN" serve >"$TMP/server.log" 2>&1 &
-SERVER=$!
-trap 'kill -TERM $SERVER 2>/dev/null; rm -rf "$TMP"' EXIT
-URL="http://127.0.0.1:$PORT"
-until curl -fsS "$URL/healthz" >/dev/null 2>&1; do sleep 0.2; done
+trap 'rm -rf "$TMP"' EXIT
 
-JOB=$(curl -fsS "$URL/v1/jobs" -H 'Content-Type: application/json' \
-    -d '{"scenario": "paper/four", "algorithm": "igeo", "seed": 1}' | jq -r .id)
-until [[ "$(curl -fsS "$URL/v1/jobs/$JOB" | jq -r .status)" =~ ^(succeeded|failed|cancelled)$ ]]; do sleep 0.2; done
-curl -fsS "$URL/v1/jobs/$JOB" | jq '.result | {fitness, length: .path.length, collision_free: .path.collision_free, warnings: [.warnings[].code]}'
-for figure in path convergence joints; do
-    if curl -fsS "$URL/v1/jobs/$JOB/plots/$figure.svg" -o "$TMP/$figure.svg" 2>/dev/null; then
-        mv "$TMP/$figure.svg" "docs/$figure.svg"
-    else
-        echo "no $figure.svg for this plan: $(curl -sS "$URL/v1/jobs/$JOB/plots/$figure.svg" | jq -r .error.message)"
-        rm -f "docs/$figure.svg"
-    fi
-done
+# plan NAME REQUEST: plans REQUEST, writes its figures to $TMP/NAME, prints a summary.
+plan() {
+    echo "$2" | "$BIN" plan --request - --plots "$TMP/$1" | jq -c --arg name "$1" '{plan: $name, mode, fitness,
+        length: .path.length, collision_free: .path.collision_free,
+        trajectory_s: .trajectory.duration, warnings: [.warnings[].code]}'
+}
+
+plan four '{"scenario": "paper/four", "algorithm": "igeo", "seed": 1}'
+mv "$TMP/four/path.svg" docs/path.svg
+mv "$TMP/four/convergence.svg" docs/convergence.svg
+
+plan arm '{"scenario": "arm/a3", "algorithm": "igeo", "seed": 1}'
+mv "$TMP/arm/joints.svg" docs/joints.svg
+mv "$TMP/arm/path.svg" docs/arm-path.svg
 
 "$BIN" bench --scenarios paper/four --runs 10 --plots "$TMP/bench" >"$TMP/table.md"
 mv "$TMP/bench/convergence.svg" docs/bench-convergence.svg

@@ -20,7 +20,7 @@ fn a_plan_draws_one_line_with_a_point_per_iteration() {
     assert_eq!(lines.iter().filter(|l| l.points.len() == 137).count(), 1);
     let t = texts(&svg);
     assert!(t.iter().any(|s| s == "iteration"), "{t:?}");
-    assert!(t.iter().any(|s| s == "best fitness (mm)"), "{t:?}");
+    assert!(t.iter().any(|s| s == "best objective (mm)"), "{t:?}");
     assert!(t.iter().any(|s| s.starts_with("IGEO: final ") && s.ends_with(" mm")), "{t:?}");
 }
 
@@ -47,7 +47,7 @@ fn a_bench_overlays_every_algorithm_with_a_band_and_goes_logarithmic_over_a_wide
         .count();
     assert_eq!(bands, 3, "one band of 2 × 60 vertices per algorithm");
     let t = texts(&svg);
-    assert!(t.iter().any(|s| s == "best fitness (mm, log scale)"), "{t:?}");
+    assert!(t.iter().any(|s| s == "best objective (mm, log scale)"), "{t:?}");
     for name in names {
         assert!(t.iter().any(|s| s.starts_with(&format!("{name} (mean of 4 runs): final "))), "{name}: {t:?}");
     }

@@ -84,3 +84,22 @@ fn a_path_without_points_is_an_error() {
     let result = plan_result(Vec::new(), Vec::new(), vec![1.0], None);
     assert!(path_svg(&result, &[]).is_err());
 }
+
+#[test]
+fn in_arm_mode_the_followed_tool_path_is_solid_and_the_waypoint_joins_are_dashed() {
+    // Arm mode's paths are tool positions at joint waypoints; the arm does not move straight
+    // between them, so only the followed tool path may be a solid line.
+    const FOLLOWED: &str = "#CC79A7";
+    let (spheres, start, goal) = four_spheres();
+    let mut result = plan_result(straight(start, goal, 4), straight(start, goal, 4), vec![1.0], None);
+    result.mode = eyrie::plan::Mode::Arm;
+    result.tool_path = Some(straight(start, goal, 50));
+    let svg = path_svg(&result, &spheres).expect("drawn");
+    let lines = polylines(&svg);
+    assert_eq!(count(&lines, FOLLOWED, 50), 4, "the followed tool path once per view");
+    assert_eq!(count(&lines, RETURNED, 4) + count(&lines, OPTIMISER, 4), 0, "no solid waypoint join");
+    let dashes = |color| lines.iter().filter(|l| l.stroke == color && l.points.len() == 2).count();
+    assert!(dashes(RETURNED) >= 4 * 3 && dashes(OPTIMISER) >= 4 * 3, "{} {}", dashes(RETURNED), dashes(OPTIMISER));
+    let t = texts(&svg);
+    assert!(t.iter().any(|s| s.contains("arm-mode") && s.contains("links collision-free")), "{t:?}");
+}

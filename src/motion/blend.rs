@@ -1,21 +1,23 @@
 //! A joint polyline with circular blends at its corners (Kunz & Stilman 2012, "Time-optimal
-//! trajectory generation for path following with bounded acceleration and velocity", §III),
+//! trajectory generation for path following with bounded acceleration and velocity"),
 //! parameterised by arc length `s` (rad of joint-space Euclidean length).
 //!
 //! At the corner `q_i` between unit directions `u_{i-1}` and `u_i`, turning by
 //! `α = ∠(u_{i-1}, u_i)`, the blend is the circle tangent to both segments at distance
-//! `ℓ = min(L_{i-1}/2, L_i/2, δ sin(α/2) / (1 − cos(α/2)))` from the corner (Kunz & Stilman
-//! eq. 3), of radius `r = ℓ / tan(α/2)` (eq. 4): the arc's midpoint, its farthest point from the
-//! polyline, is `δ` (or less) from the corner, and the half-segment rule keeps neighbouring blends apart. The arc lies in
-//! the triangle `(q_i − ℓu_{i-1}, q_i, q_i + ℓu_i)`, so it stays inside any box (joint limits)
-//! that holds the polyline. A corner that turns back (`α ≈ π`) or whose arc would be
-//! degenerate keeps its sharp corner and becomes a stop (the tangent jumps there).
+//! `ℓ = min(L_{i-1}/2, L_i/2, δ sin(α/2) / (1 − cos(α/2)))` from the corner, of radius
+//! `r = ℓ / tan(α/2)` (Kunz & Stilman's blend): the arc's midpoint, its farthest point from the
+//! polyline, is at most `δ` from the corner, and the half-segment rule keeps neighbouring
+//! blends apart. The arc lies in the triangle `(q_i − ℓu_{i-1}, q_i, q_i + ℓu_i)`, so it stays
+//! inside any box (joint limits) that holds the polyline. A corner that turns back (`α ≈ π`) or
+//! whose arc would be degenerate keeps its sharp corner and becomes a stop (the tangent jumps
+//! there).
 
 use crate::math::Real;
 
-/// Default largest distance (rad, joint-space Euclidean) of a blend from its corner. For the
-/// paper's arm 0.05 rad moves the tool at most about 40 mm off the corner (788 mm/rad).
-pub const DEFAULT_MAX_DEVIATION: Real = 0.05;
+/// Default largest distance (rad, joint-space Euclidean) of a blend from its corner: MoveIt's
+/// TOTG default `path_tolerance`. For the paper's arm it moves the tool at most about 79 mm off
+/// the corner (788 mm/rad); the result is re-verified for collision before it is returned.
+pub const DEFAULT_MAX_DEVIATION: Real = 0.1;
 /// Turns smaller than this (rad) are treated as straight.
 const STRAIGHT_TURN: Real = 1e-9;
 /// Turns closer than this (rad) to a reversal keep their sharp corner and stop there.
@@ -124,7 +126,7 @@ impl BlendedPath {
             let radius = ell / half.tan();
             corners.push(if alpha < STRAIGHT_TURN {
                 (0.0, 0.0, false)
-            } else if alpha > std::f64::consts::PI - REVERSAL_MARGIN || !(radius > DUPLICATE) {
+            } else if alpha > std::f64::consts::PI - REVERSAL_MARGIN || radius.is_nan() || radius <= DUPLICATE {
                 (0.0, 0.0, true)
             } else {
                 (alpha, ell, false)

@@ -1,13 +1,23 @@
 //! The common last stage of both modes: time a certified joint path, sample it, verify the
 //! samples ([`super::verify`]) and report the tool path actually followed.
+//!
+//! **Timing cascade.** The blended, near time-optimal timing ([`time_path_blended`]) is tried
+//! first with each blend size of [`BLEND_DEVIATIONS`]; a blended motion leaves the certified
+//! polyline, so it is returned only when its samples pass [`verify_trajectory`] (limits and the
+//! certified collision re-check between samples). When every blended attempt fails, the exact
+//! polyline timing ([`time_path`], at rest at every waypoint) is used and verified in turn.
 
+use super::blend::DEFAULT_MAX_DEVIATION;
 use super::collision::CollisionModel;
-use super::timing::time_path;
+use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended};
 use super::verify::verify_trajectory;
 use crate::kinematics::ArmSpec;
 use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
 use crate::motion::Trajectory;
+
+/// Blend sizes (rad) tried in turn before the exact polyline timing.
+pub const BLEND_DEVIATIONS: [Real; 2] = [DEFAULT_MAX_DEVIATION, DEFAULT_MAX_DEVIATION / 5.0];
 
 /// A verified trajectory and the tool positions at its samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,10 +28,38 @@ pub struct Delivered {
     pub tool_path: Vec<[Real; 3]>,
     /// The sample period used (s): `dt`, or longer when `MAX_TRAJECTORY_POINTS` required it.
     pub dt: Real,
+    /// The timing that passed verification.
+    pub timing: TimingMethod,
+}
+
+/// The scaling factors and sample period (s) of one delivery.
+struct Settings {
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+    dt: Real,
+}
+
+/// Samples `timed`, verifies the samples and computes the tool path.
+fn finish(
+    arm: &ArmSpec,
+    model: &CollisionModel,
+    timed: &TimedPath,
+    (start, goal): (&[Real], &[Real]),
+    settings: &Settings,
+) -> Result<Delivered, String> {
+    let (mut trajectory, dt) = timed.sampled(arm.joint_names(), settings.dt, MAX_TRAJECTORY_POINTS);
+    let (vs, acc) = (settings.velocity_scaling, settings.acceleration_scaling);
+    let min = verify_trajectory(&trajectory, arm, vs, acc, model, start, goal)
+        .map_err(|e| format!("trajectory verification failed: {e}"))?;
+    trajectory.min_clearance = if min.is_finite() { min } else { Real::MAX };
+    let mut pts = Vec::new();
+    let tool_path = trajectory.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect();
+    Ok(Delivered { trajectory, tool_path, dt, timing: timed.method() })
 }
 
 /// Times `joints` (rad) under the arm's limits × the scaling factors, samples every `dt` (s) and
-/// verifies the samples; the reason with numbers when any check fails.
+/// verifies the samples (blended first, exact polyline as the fallback; see the module doc);
+/// the reason with numbers when the fallback fails too.
 pub fn deliver(
     arm: &ArmSpec,
     model: &CollisionModel,
@@ -30,17 +68,23 @@ pub fn deliver(
     acceleration_scaling: Real,
     dt: Real,
 ) -> Result<Delivered, String> {
-    let timed = time_path(joints, &arm.max_velocity, &arm.max_acceleration, velocity_scaling, acceleration_scaling)
-        .map_err(|e| e.to_string())?;
-    let (mut trajectory, dt) = timed.sampled(arm.joint_names(), dt, MAX_TRAJECTORY_POINTS);
     let (start, goal) = match (joints.first(), joints.last()) {
-        (Some(s), Some(g)) => (s, g),
+        (Some(s), Some(g)) => (s.as_slice(), g.as_slice()),
         _ => return Err("the joint path is empty".into()),
     };
-    let min = verify_trajectory(&trajectory, arm, velocity_scaling, acceleration_scaling, model, start, goal)
-        .map_err(|e| format!("trajectory verification failed: {e}"))?;
-    trajectory.min_clearance = if min.is_finite() { min } else { Real::MAX };
-    let mut pts = Vec::new();
-    let tool_path = trajectory.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect();
-    Ok(Delivered { trajectory, tool_path, dt })
+    let settings = Settings { velocity_scaling, acceleration_scaling, dt };
+    let (v, a) = (&arm.max_velocity, &arm.max_acceleration);
+    for max_deviation in BLEND_DEVIATIONS {
+        let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {
+            continue;
+        };
+        if timed.method() == TimingMethod::Polyline {
+            break; // no corner to blend, or blending is no faster: the fallback below
+        }
+        if let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings) {
+            return Ok(delivered);
+        }
+    }
+    let timed = time_path(joints, v, a, velocity_scaling, acceleration_scaling).map_err(|e| e.to_string())?;
+    finish(arm, model, &timed, (start, goal), &settings)
 }

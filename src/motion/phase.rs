@@ -22,7 +22,7 @@
 //! interval and the bounds are tightened by [`ARC_MARGIN`] to cover the interior; the profile is
 //! then checked against the untightened limits at both ends and the middle of every interval.
 
-use super::blend::{BlendedPath, Jet};
+use super::blend::{BlendedPath, Jet, Piece};
 use super::timing::TimingError;
 use crate::math::Real;
 
@@ -36,11 +36,21 @@ pub const ARC_MARGIN: Real = 0.995;
 const CHECK_TOLERANCE: Real = 1e-12;
 
 /// One linear constraint `cx·x + cu·u ≤ b` of an interval.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Lin {
     cx: Real,
     cu: Real,
     b: Real,
+}
+
+/// The bounds of one interval apart from the reach constraint `0 ≤ x + 2Δu ≤ hi_{k+1}`.
+#[derive(Debug, Clone, PartialEq)]
+enum Bounds {
+    /// On a line (`q'` constant, `q'' = 0`): `x ≤ x_max`, `|u| ≤ u_max`.
+    Line { x_max: Real, u_max: Real },
+    /// On an arc: `x ≤ x_max`, `x + 2Δu ≤ x_max_right`, and the acceleration bounds at both
+    /// ends as linear constraints.
+    Arc { x_max: Real, x_max_right: Real, accel: Vec<Lin> },
 }
 
 /// One grid interval: a slice `[sigma, sigma + delta]` of piece `piece`.
@@ -49,11 +59,7 @@ struct Interval {
     piece: usize,
     sigma: Real,
     delta: Real,
-    /// Path derivatives at the left and right ends (one-sided, this piece's).
-    left: Jet,
-    right: Jet,
-    /// Limit factor: 1 on lines, [`ARC_MARGIN`] on arcs.
-    margin: Real,
+    bounds: Bounds,
 }
 
 /// The speed profile: `x_k = ṡ²` at the grid points, `u_k` and start times per interval.
@@ -65,28 +71,70 @@ pub struct Profile {
     t: Vec<Real>,
 }
 
-fn velocity_bound(jet: &Jet, vmax: &[Real], margin: Real) -> Real {
-    jet.dq.iter().zip(vmax).filter(|(d, _)| **d != 0.0).map(|(d, v)| (margin * v / d).powi(2)).fold(Real::INFINITY, Real::min)
+/// Largest `x = ṡ²` allowed by the velocity bounds (tightened by [`ARC_MARGIN`]) at `jet`.
+fn velocity_bound(jet: &Jet, vmax: &[Real]) -> Real {
+    jet.dq.iter().zip(vmax).map(|(d, v)| (ARC_MARGIN * v / d).powi(2)).fold(Real::INFINITY, Real::min)
+}
+
+/// The constant bounds of a line with unit direction `dir`.
+fn line_bounds(dir: &[Real], vmax: &[Real], amax: &[Real]) -> Bounds {
+    let u_max = dir.iter().zip(amax).map(|(d, a)| a / d.abs()).fold(Real::INFINITY, Real::min);
+    let x_max = dir.iter().zip(vmax).map(|(d, v)| (v / d).powi(2)).fold(Real::INFINITY, Real::min);
+    Bounds::Line { x_max, u_max }
+}
+
+/// The bounds of the arc slice `[sigma, end]` of piece `p`.
+fn arc_bounds(p: &Piece, sigma: Real, end: Real, vmax: &[Real], amax: &[Real]) -> Bounds {
+    let (mut left, mut right) = (Jet::default(), Jet::default());
+    p.eval(sigma, &mut left);
+    p.eval(end, &mut right);
+    let two_delta = 2.0 * (end - sigma);
+    let mut accel = Vec::with_capacity(4 * amax.len());
+    for (j, a) in amax.iter().enumerate() {
+        let a = a * ARC_MARGIN;
+        let (dl, ddl, dr, ddr) = (left.dq[j], left.ddq[j], right.dq[j], right.ddq[j]);
+        // q̈ at the left end: q'_l u + q''_l x; at the right end: q'_r u + q''_r (x + 2Δu).
+        for (cx, cu) in [(ddl, dl), (ddr, dr + two_delta * ddr)] {
+            accel.push(Lin { cx, cu, b: a });
+            accel.push(Lin { cx: -cx, cu: -cu, b: a });
+        }
+    }
+    let (x_max, x_max_right) = (velocity_bound(&left, vmax), velocity_bound(&right, vmax));
+    Bounds::Arc { x_max, x_max_right, accel }
 }
 
 impl Interval {
-    /// Constraints on `(x_k, u)` given `hi_next`, the top of `K_{k+1}`.
-    fn constraints(&self, vmax: &[Real], amax: &[Real], hi_next: Real, out: &mut Vec<Lin>) {
+    /// All constraints on `(x_k, u)` of an arc interval given `hi_next`, the top of `K_{k+1}`.
+    fn arc_constraints(&self, hi_next: Real, out: &mut Vec<Lin>) {
         out.clear();
-        let two_delta = 2.0 * self.delta;
-        out.push(Lin { cx: 1.0, cu: 0.0, b: velocity_bound(&self.left, vmax, self.margin) });
-        out.push(Lin { cx: -1.0, cu: 0.0, b: 0.0 });
-        let right_speed = velocity_bound(&self.right, vmax, self.margin).min(hi_next);
-        out.push(Lin { cx: 1.0, cu: two_delta, b: right_speed });
-        out.push(Lin { cx: -1.0, cu: -two_delta, b: 0.0 });
-        for (j, a) in amax.iter().enumerate() {
-            let a = a * self.margin;
-            let (dl, ddl) = (self.left.dq[j], self.left.ddq[j]);
-            let (dr, ddr) = (self.right.dq[j], self.right.ddq[j]);
-            // q̈ at the right end: q'_r u + q''_r (x + 2Δu).
-            for (cx, cu) in [(ddl, dl), (ddr, dr + two_delta * ddr)] {
-                out.push(Lin { cx, cu, b: a });
-                out.push(Lin { cx: -cx, cu: -cu, b: a });
+        if let Bounds::Arc { x_max, x_max_right, accel } = &self.bounds {
+            let two_delta = 2.0 * self.delta;
+            out.extend_from_slice(accel);
+            out.push(Lin { cx: 1.0, cu: 0.0, b: *x_max });
+            out.push(Lin { cx: -1.0, cu: 0.0, b: 0.0 });
+            out.push(Lin { cx: 1.0, cu: two_delta, b: x_max_right.min(hi_next) });
+            out.push(Lin { cx: -1.0, cu: -two_delta, b: 0.0 });
+        }
+    }
+
+    /// The top of `K_k` given `hi_next`, the top of `K_{k+1}`.
+    fn top(&self, hi_next: Real, scratch: &mut Vec<Lin>) -> Real {
+        match self.bounds {
+            Bounds::Line { x_max, u_max } => x_max.min(hi_next + 2.0 * self.delta * u_max),
+            Bounds::Arc { .. } => {
+                self.arc_constraints(hi_next, scratch);
+                top_of_controllable(scratch)
+            }
+        }
+    }
+
+    /// The largest `u` at `x` that lands in `[0, hi_next]`.
+    fn largest_control(&self, x: Real, hi_next: Real, scratch: &mut Vec<Lin>) -> Real {
+        match self.bounds {
+            Bounds::Line { x_max, u_max } => u_max.min((hi_next.min(x_max) - x) / (2.0 * self.delta)),
+            Bounds::Arc { .. } => {
+                self.arc_constraints(hi_next, scratch);
+                scratch.iter().filter(|c| c.cu > 0.0).map(|c| (c.b - c.cx * x) / c.cu).fold(Real::INFINITY, Real::min)
             }
         }
     }
@@ -109,27 +157,22 @@ fn top_of_controllable(cons: &[Lin]) -> Real {
     hi.max(0.0)
 }
 
-/// Largest `u` allowed by `cons` at `x`.
-fn largest_control(cons: &[Lin], x: Real) -> Real {
-    cons.iter().filter(|c| c.cu > 0.0).map(|c| (c.b - c.cx * x) / c.cu).fold(Real::INFINITY, Real::min)
-}
-
-fn grid(path: &BlendedPath) -> Vec<Interval> {
+fn grid(path: &BlendedPath, vmax: &[Real], amax: &[Real]) -> Vec<Interval> {
     let h = path.length() / GRID_INTERVALS as Real;
     let mut out = Vec::with_capacity(GRID_INTERVALS + 2 * path.pieces().len());
-    for (index, p) in path.pieces().iter().enumerate() {
+    let mut jet = Jet::default();
+    for (piece, p) in path.pieces().iter().enumerate() {
         let mut n = (p.length / h).ceil().max(1.0);
         if p.turn > 0.0 {
             n = n.max((p.turn * ARC_INTERVALS_PER_RAD).ceil()).max(2.0);
         }
-        let margin = if p.turn > 0.0 { ARC_MARGIN } else { 1.0 };
+        p.eval(0.0, &mut jet);
+        let line = line_bounds(&jet.dq, vmax, amax);
         let n = n as usize;
         for i in 0..n {
             let (sigma, end) = (p.length * i as Real / n as Real, p.length * (i + 1) as Real / n as Real);
-            let (mut left, mut right) = (Jet::default(), Jet::default());
-            p.eval(sigma, &mut left);
-            p.eval(end, &mut right);
-            out.push(Interval { piece: index, sigma, delta: end - sigma, left, right, margin });
+            let bounds = if p.turn > 0.0 { arc_bounds(p, sigma, end, vmax, amax) } else { line.clone() };
+            out.push(Interval { piece, sigma, delta: end - sigma, bounds });
         }
     }
     out
@@ -138,22 +181,22 @@ fn grid(path: &BlendedPath) -> Vec<Interval> {
 impl Profile {
     /// Solves the profile of `path` under `vmax`, `amax` (rad/s, rad/s², already scaled).
     pub fn solve(path: &BlendedPath, vmax: &[Real], amax: &[Real]) -> Result<Self, TimingError> {
-        let intervals = grid(path);
+        let intervals = grid(path, vmax, amax);
         let n = intervals.len();
         // Grid point k + 1 is a stop when interval k ends a piece that stops.
-        let stop_after =
-            |k: usize| k + 1 == n || (intervals[k + 1].piece != intervals[k].piece && path.pieces()[intervals[k].piece].stop_at_end);
+        let stop_after = |k: usize| {
+            k + 1 == n
+                || (intervals[k + 1].piece != intervals[k].piece && path.pieces()[intervals[k].piece].stop_at_end)
+        };
         let mut hi = vec![0.0; n + 1];
-        let mut cons = Vec::with_capacity(4 + 4 * amax.len());
+        let mut scratch = Vec::with_capacity(4 + 4 * amax.len());
         for k in (0..n).rev() {
-            intervals[k].constraints(vmax, amax, hi[k + 1], &mut cons);
-            hi[k] = if k == 0 || stop_after(k - 1) { 0.0 } else { top_of_controllable(&cons) };
+            hi[k] = if k == 0 || stop_after(k - 1) { 0.0 } else { intervals[k].top(hi[k + 1], &mut scratch).max(0.0) };
         }
         let (mut x, mut u, mut t) = (vec![0.0; n + 1], vec![0.0; n], vec![0.0; n + 1]);
         for (k, iv) in intervals.iter().enumerate() {
-            iv.constraints(vmax, amax, hi[k + 1], &mut cons);
             let two_delta = 2.0 * iv.delta;
-            x[k + 1] = (x[k] + two_delta * largest_control(&cons, x[k])).clamp(0.0, hi[k + 1]);
+            x[k + 1] = (x[k] + two_delta * iv.largest_control(x[k], hi[k + 1], &mut scratch)).clamp(0.0, hi[k + 1]);
             u[k] = (x[k + 1] - x[k]) / two_delta;
             let dt = two_delta / (x[k].sqrt() + x[k + 1].sqrt());
             if !dt.is_finite() {
@@ -192,9 +235,11 @@ impl Profile {
     /// Checks the untightened limits at both ends and the middle of every interval.
     fn check(&self, path: &BlendedPath, vmax: &[Real], amax: &[Real]) -> Result<(), TimingError> {
         let mut jet = Jet::default();
-        for k in 0..self.intervals.len() {
+        for (k, iv) in self.intervals.iter().enumerate() {
             let span = self.t[k + 1] - self.t[k];
-            for tau in [0.0, 0.5 * span, span] {
+            // On a line the speed is monotone and the acceleration constant within an interval.
+            let middle = if matches!(iv.bounds, Bounds::Arc { .. }) { 0.5 * span } else { 0.0 };
+            for tau in [0.0, middle, span] {
                 let (piece, sigma, ds, dds) = self.state_in(k, tau);
                 let piece = &path.pieces()[piece];
                 piece.eval(sigma, &mut jet);

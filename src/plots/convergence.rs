@@ -95,14 +95,22 @@ pub fn convergence_svg(title: &str, curves: &[ConvergenceCurve]) -> Result<Strin
         let root = root.titled(title, style::bold(CAPTION))?;
         let (full, zoom) = root.split_vertically(root.dim_in_pixel().1 * 3 / 5);
         if lo > 0.0 && hi / lo > 20.0 {
-            draw(&full, curves, 0, x.clone(), (lo / 1.2..hi * 1.2).log_scale(), "best fitness (mm, log scale)", true)?;
+            draw(
+                &full,
+                curves,
+                0,
+                x.clone(),
+                (lo / 1.2..hi * 1.2).log_scale(),
+                "best objective (mm, log scale)",
+                true,
+            )?;
         } else {
             let (y0, y1) = style::padded_range([lo, hi], 0.05).unwrap_or((lo - 1.0, hi + 1.0));
-            draw(&full, curves, 0, x.clone(), y0..y1, "best fitness (mm)", true)?;
+            draw(&full, curves, 0, x.clone(), y0..y1, "best objective (mm)", true)?;
         }
         let (z0, z1) = style::padded_range(tail, 0.08).unwrap_or((lo, hi));
         let zx = tail_from as f64..x.end;
-        draw(&zoom, curves, tail_from, zx, z0..z1, "best fitness (mm), last 3/4", false)?;
+        draw(&zoom, curves, tail_from, zx, z0..z1, "best objective (mm), last 3/4", false)?;
         root.present()?;
     }
     Ok(svg)

@@ -11,7 +11,7 @@ use super::PlotError;
 use super::projection::View;
 use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
 use crate::geometry::Sphere;
-use crate::plan::PlanResult;
+use crate::plan::{Mode, PathReport, PlanResult};
 
 /// Figure size (px).
 const SIZE: (u32, u32) = (1300, 1400);
@@ -33,50 +33,100 @@ const OPTIMISER: RGBColor = style::PALETTE[1];
 /// The followed tool path's colour.
 const FOLLOWED: RGBColor = style::PALETTE[3];
 
-/// One polyline of the figure: a name for the legend, its colour and width, its points (mm).
+/// One polyline of the figure: a name for the legend, its colour and width, its points (mm),
+/// dashed or solid, with or without a marker at each point.
 struct Series<'a> {
     name: String,
     color: RGBColor,
     width: u32,
     points: &'a [[f64; 3]],
+    dashed: bool,
+    markers: bool,
 }
 
-/// The series of `result`, drawn bottom to top: the returned path wide and underneath, the
-/// optimiser's path thin and on top, so both stay visible where they coincide.
+impl<'a> Series<'a> {
+    /// A solid polyline with a marker at every point.
+    fn solid(name: String, color: RGBColor, width: u32, points: &'a [[f64; 3]]) -> Self {
+        Self { name, color, width, points, dashed: false, markers: true }
+    }
+}
+
+/// The series of `result`, drawn bottom to top. Point mode: the returned path wide and
+/// underneath, the followed tool path, the optimiser's path thin and on top, so all stay
+/// visible where they coincide. Arm mode: the paths are the tool at the joint waypoints, which
+/// the arm does not join with straight lines, so they are dashed over the tool path the
+/// trajectory really follows.
 fn series(result: &PlanResult) -> Vec<Series<'_>> {
+    if result.mode == Mode::Arm {
+        return arm_series(result);
+    }
     let same = result.optimizer_path.points == result.path.points;
-    let mut out = vec![Series {
-        name: format!("returned path ({:.1} mm)", result.path.length),
-        color: RETURNED,
-        width: 6,
-        points: &result.path.points,
-    }];
+    let mut out =
+        vec![Series::solid(format!("returned path ({:.1} mm)", result.path.length), RETURNED, 6, &result.path.points)];
     if let Some(tool) = &result.tool_path {
-        out.push(Series { name: "tool path of the trajectory".to_owned(), color: FOLLOWED, width: 3, points: tool });
+        out.push(Series::solid("tool path of the trajectory".to_owned(), FOLLOWED, 3, tool));
     }
     let name = if same {
         format!("optimiser's path ({:.1} mm, not refined: the same points)", result.optimizer_path.length)
     } else {
         format!("optimiser's path ({:.1} mm)", result.optimizer_path.length)
     };
-    out.push(Series { name, color: OPTIMISER, width: 2, points: &result.optimizer_path.points });
+    out.push(Series::solid(name, OPTIMISER, 2, &result.optimizer_path.points));
     out
+}
+
+/// Arm mode's series: the followed tool path solid, then the tool at the returned joint
+/// waypoints wide and at the optimiser's thin on top, dashed between markers.
+fn arm_series<'a>(result: &'a PlanResult) -> Vec<Series<'a>> {
+    let mut out = Vec::new();
+    if let Some(tool) = &result.tool_path {
+        let name = "tool path of the trajectory".to_owned();
+        out.push(Series { markers: false, ..Series::solid(name, FOLLOWED, 5, tool) });
+    }
+    let waypoints = |what: &str, report: &'a PathReport, color, width| Series {
+        dashed: true,
+        ..Series::solid(
+            format!("tool at the {what} joint waypoints ({:.1} mm)", report.length),
+            color,
+            width,
+            &report.points,
+        )
+    };
+    out.push(waypoints("returned", &result.path, RETURNED, 5));
+    out.push(waypoints("optimiser's", &result.optimizer_path, OPTIMISER, 2));
+    out
+}
+
+/// The figure's title: algorithm, spheres, length, verdict and the smallest clearance.
+fn title(result: &PlanResult, spheres: usize) -> String {
+    let report = &result.path;
+    let verdict = if report.collision_free { "collision-free" } else { "COLLIDES" };
+    let algorithm = result.algorithm.as_str().to_uppercase();
+    match result.mode {
+        Mode::Point => format!(
+            "{algorithm} path among {spheres} sphere(s): {:.1} mm, {verdict}, min. clearance {:.2} mm",
+            report.length, report.min_clearance
+        ),
+        Mode::Arm => format!(
+            "{algorithm} arm-mode plan among {spheres} sphere(s): links {verdict}, min. clearance {:.2} mm",
+            report.min_clearance
+        ),
+    }
 }
 
 /// Draws `result`'s paths among `spheres` as SVG: four panels and a legend.
 pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotError> {
     let series = series(result);
-    let (Some(&start), Some(&goal)) = (result.path.points.first(), result.path.points.last()) else {
+    let path = &result.path.points;
+    let (Some(&start), Some(&goal)) = (path.first(), path.last()) else {
         return Err(PlotError::Empty("the path has no points"));
     };
-    let verdict = if result.path.collision_free { "collision-free" } else { "COLLIDES" };
-    let title = format!(
-        "{} path among {} sphere(s): {:.1} mm, {verdict}, clearance {:.2} mm",
-        result.algorithm.as_str().to_uppercase(),
-        spheres.len(),
-        result.path.length,
-        result.path.min_clearance
-    );
+    // Each end's label goes to the side away from the path's next point, off the line.
+    let ends = [
+        End { at: start, toward: path.get(1).copied().unwrap_or(goal), color: style::START, name: "start" },
+        End { at: goal, toward: path.iter().rev().nth(1).copied().unwrap_or(start), color: style::GOAL, name: "goal" },
+    ];
+    let title = title(result, spheres.len());
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -84,10 +134,9 @@ pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotE
         let body = root.titled(&title, style::bold(CAPTION))?;
         let (grid, legend) = body.split_vertically(body.dim_in_pixel().1 - LEGEND_H);
         for (panel, view) in grid.split_evenly((2, 2)).iter().zip(View::ALL) {
-            draw_panel(panel, view, &series, spheres, start, goal)?;
+            draw_panel(panel, view, &series, spheres, &ends)?;
         }
-        let mut entries: Vec<(Swatch, String)> =
-            series.iter().map(|s| (Swatch::Line(s.color, s.width), s.name.clone())).collect();
+        let mut entries: Vec<(Swatch, String)> = series.iter().map(|s| (swatch(s), s.name.clone())).collect();
         entries.push((Swatch::Disc(style::START), "start".to_owned()));
         entries.push((Swatch::Disc(style::GOAL), "goal".to_owned()));
         entries.push((Swatch::Sphere, "sphere (numbered)".to_owned()));
@@ -95,6 +144,11 @@ pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotE
         root.present()?;
     }
     Ok(svg)
+}
+
+/// The legend swatch of `s`.
+fn swatch(s: &Series) -> Swatch {
+    if s.dashed { Swatch::Dashed(s.color) } else { Swatch::Line(s.color, s.width) }
 }
 
 /// Panel ranges (mm) that hold every sphere and point with equal scale on both axes, for a plot
@@ -120,14 +174,21 @@ fn equal_scale_ranges(view: View, series: &[Series], spheres: &[Sphere], pixels:
     [(uc - mm_per_px * w / 2.0, uc + mm_per_px * w / 2.0), (vc - mm_per_px * h / 2.0, vc + mm_per_px * h / 2.0)]
 }
 
+/// A path end to mark: where it is, the path point next to it (mm), its colour and name.
+struct End {
+    at: [f64; 3],
+    toward: [f64; 3],
+    color: RGBColor,
+    name: &'static str,
+}
+
 /// Draws one view: spheres, then the series, then start and goal.
 fn draw_panel<DB: DrawingBackend>(
     panel: &DrawingArea<DB, Shift>,
     view: View,
     series: &[Series],
     spheres: &[Sphere],
-    start: [f64; 3],
-    goal: [f64; 3],
+    ends: &[End; 2],
 ) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
@@ -171,15 +232,31 @@ where
     }
     for s in series {
         let pts: Vec<(f64, f64)> = s.points.iter().map(|&p| view.project(p)).collect();
-        chart.draw_series(LineSeries::new(pts.iter().copied(), s.color.stroke_width(s.width)))?;
-        chart.draw_series(pts.iter().map(|&p| Circle::new(p, s.width + 1, s.color.filled())))?;
+        let stroke = s.color.stroke_width(s.width);
+        if s.dashed {
+            let dash = f64::from(s.width) * 5.0;
+            let (size, spacing) = (dash.round() as i32, (dash * 0.6).round() as i32);
+            chart.draw_series(DashedLineSeries::new(pts.iter().copied(), size, spacing, stroke))?;
+        } else {
+            chart.draw_series(LineSeries::new(pts.iter().copied(), stroke))?;
+        }
+        if s.markers {
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, s.width + 1, s.color.filled())))?;
+        }
     }
-    for (p, color, name) in [(start, style::START, "start"), (goal, style::GOAL, "goal")] {
-        let at = view.project(p);
-        chart.draw_series(std::iter::once(Circle::new(at, 9, color.filled())))?;
+    for end in ends {
+        let at = view.project(end.at);
+        let toward = view.project(end.toward);
+        chart.draw_series(std::iter::once(Circle::new(at, 9, end.color.filled())))?;
         chart.draw_series(std::iter::once(Circle::new(at, 9, BLACK.stroke_width(2))))?;
-        let label = style::bold(LABEL).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Bottom));
-        chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(name, (12, -8), label)))?;
+        // Plot v grows upwards, pixels downwards: a path going up gets its label below.
+        // ... unless that side has no room for it inside the plot.
+        let needed = f64::from(style::text_width(end.name) + 16) * (u1 - u0) / f64::from(plot_px.0.max(1));
+        let left = toward.0 > at.0 && at.0 - needed > u0 || at.0 + needed > u1;
+        let (h, dx) = if left { (HPos::Right, -12) } else { (HPos::Left, 12) };
+        let (v, dy) = if toward.1 > at.1 { (VPos::Top, 8) } else { (VPos::Bottom, -8) };
+        let label = style::bold(LABEL).color(&BLACK).pos(Pos::new(h, v));
+        chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(end.name, (dx, dy), label)))?;
     }
     if view == View::Isometric {
         draw_axis_triad(&chart.plotting_area().strip_coord_spec(), view)?;

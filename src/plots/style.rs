@@ -62,8 +62,9 @@ pub enum Swatch {
     Sphere,
 }
 
-/// Draws `entries` left to right, centred vertically, on a strip `area` outside the plots, so
-/// a legend never covers data.
+/// Draws `entries` left to right on a strip `area` outside the plots, so a legend never covers
+/// data: in one centred row when it fits, else in as many centred rows as needed, spread evenly
+/// over the strip's height.
 pub fn legend_strip<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(Swatch, String)],
@@ -72,36 +73,63 @@ where
     DB::ErrorType: 'static,
 {
     let (w, h) = area.dim_in_pixel();
-    let y = (h / 2) as i32;
-    let text = font(LABEL).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
     let widths: Vec<i32> = entries.iter().map(|(_, name)| 44 + text_width(name) + 22).collect();
-    let mut x = ((w as i32 - widths.iter().sum::<i32>()) / 2).max(10);
-    for ((swatch, name), width) in entries.iter().zip(widths) {
-        match *swatch {
-            Swatch::Line(c, stroke) => {
-                area.draw(&PathElement::new(vec![(x, y), (x + 36, y)], c.stroke_width(stroke)))?
-            }
-            Swatch::Dashed(c) => {
-                area.draw(&PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)))?;
-                area.draw(&PathElement::new(vec![(x + 22, y), (x + 36, y)], c.stroke_width(2)))?;
-            }
-            Swatch::Disc(c) => {
-                area.draw(&Circle::new((x + 18, y), 8, c.filled()))?;
-                area.draw(&Circle::new((x + 18, y), 8, BLACK.stroke_width(2)))?;
-            }
-            Swatch::Sphere => {
-                area.draw(&Circle::new((x + 18, y), 11, SPHERE.mix(0.45).filled()))?;
-                area.draw(&Circle::new((x + 18, y), 11, GREY.stroke_width(1)))?;
-            }
+    let room = w as i32 - 20;
+    let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
+    let mut used = 0;
+    for (i, &width) in widths.iter().enumerate() {
+        if rows.last().is_some_and(|row| !row.is_empty() && used + width > room) {
+            rows.push(Vec::new());
+            used = 0;
         }
-        area.draw(&Text::new(name.clone(), (x + 44, y), text.clone()))?;
-        x += width;
+        if let Some(row) = rows.last_mut() {
+            row.push(i);
+        }
+        used += width;
+    }
+    let step = h as i32 / (rows.len() as i32 + 1);
+    for (r, row) in rows.iter().enumerate() {
+        let y = step * (r as i32 + 1);
+        let mut x = ((w as i32 - row.iter().map(|&i| widths[i]).sum::<i32>()) / 2).max(10);
+        for &i in row {
+            legend_entry(area, &entries[i], (x, y))?;
+            x += widths[i];
+        }
     }
     Ok(())
 }
 
+/// Draws one legend entry, its swatch starting at `(x, y)` (px) and its name after it.
+fn legend_entry<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (swatch, name): &(Swatch, String),
+    (x, y): (i32, i32),
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    match *swatch {
+        Swatch::Line(c, stroke) => area.draw(&PathElement::new(vec![(x, y), (x + 36, y)], c.stroke_width(stroke)))?,
+        Swatch::Dashed(c) => {
+            area.draw(&PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)))?;
+            area.draw(&PathElement::new(vec![(x + 22, y), (x + 36, y)], c.stroke_width(2)))?;
+        }
+        Swatch::Disc(c) => {
+            area.draw(&Circle::new((x + 18, y), 8, c.filled()))?;
+            area.draw(&Circle::new((x + 18, y), 8, BLACK.stroke_width(2)))?;
+        }
+        Swatch::Sphere => {
+            area.draw(&Circle::new((x + 18, y), 11, SPHERE.mix(0.45).filled()))?;
+            area.draw(&Circle::new((x + 18, y), 11, GREY.stroke_width(1)))?;
+        }
+    }
+    let text = font(LABEL).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+    area.draw(&Text::new(name.clone(), (x + 44, y), text))?;
+    Ok(())
+}
+
 /// Estimated width (px) of `text` at the [`LABEL`] size (sans-serif averages about 0.5 em).
-fn text_width(text: &str) -> i32 {
+pub fn text_width(text: &str) -> i32 {
     (text.chars().count() as f64 * LABEL * 0.5).ceil() as i32
 }
 
