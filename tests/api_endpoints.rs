@@ -195,3 +195,15 @@ async fn a_benchmark_job_reports_its_table_rows() {
     assert!(rows.iter().all(|r| r["runs"] == json!(2) && r["scenario"] == json!("paper/one")));
     assert_eq!((job["progress"]["iteration"].clone(), job["progress"]["iterations"].clone()), (json!(4), json!(4)));
 }
+
+#[tokio::test]
+async fn a_job_without_a_deadline_stops_at_the_servers_maximum() {
+    let (_state, app) = app_with(eyrie::api::ServiceConfig { max_deadline_ms: 50, ..config(1, 4) });
+    // 200 × 20,000 evaluations take seconds; the 50 ms maximum must end the job first.
+    let answer = post(&app, "/v1/jobs", &api_support::long_plan()).await;
+    assert_eq!(answer.status, StatusCode::ACCEPTED, "{}", answer.text);
+    let id = answer.body["id"].as_str().unwrap_or_default().to_owned();
+    let job = wait_finished(&app, &id, Duration::from_secs(30)).await;
+    assert_eq!(job["status"], "failed", "{job}");
+    assert_eq!(job["error"]["code"], "TIMED_OUT", "{job}");
+}

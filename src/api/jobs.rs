@@ -68,11 +68,11 @@ fn unknown(id: JobId) -> ApiError {
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
 pub async fn submit(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<PlanRequest>,
+    ApiJson(mut request): ApiJson<PlanRequest>,
 ) -> Result<Response, ApiError> {
-    if let Some(ms) = request.deadline_ms {
-        state.config.deadline_ms(Some(ms))?;
-    }
+    // A job runs at most the server's maximum deadline (counted from when it starts), so no
+    // request can hold a worker without bound.
+    request.deadline_ms = Some(state.config.deadline_ms(request.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
     validate(&request)?;
     let metrics = state.metrics.clone();
     let view = JobView { arm: request.arm.clone(), ..JobView::queued(JobKind::Plan) };

@@ -94,7 +94,8 @@ pub struct PlanRequest {
     /// grown by the largest radius plus 100 mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bounds: Option<Bounds>,
-    /// Deadline for a synchronous plan (ms); the server's default and maximum apply.
+    /// Deadline (ms). A synchronous plan gets the server's default when absent (counted from
+    /// arrival); a job gets the server's maximum (counted from its start). Never above the maximum.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deadline_ms: Option<u64>,
     /// Fraction of each joint's `max_velocity` the trajectory may use, in (0, 1].
