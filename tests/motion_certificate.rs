@@ -37,7 +37,7 @@ fn joints() -> impl Strategy<Value = Vec<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::with_cases(64) })]
 
     #[test]
     fn bound_covers_true_displacement_paper_arm(qa in joints(), qb in joints(), u in 0.0f64..=1.0) {

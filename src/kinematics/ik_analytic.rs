@@ -21,8 +21,11 @@ use crate::math::{Iso3, Real, Vec3};
 /// `|sin θ5|` below this is the wrist singularity: θ6 comes from the seed. The pose error that
 /// choice can cause is below `π ×` this, i.e. under 1e-9 in rotation.
 pub const WRIST_SINGULAR_TOLERANCE: Real = 1e-10;
-/// Cosines up to this far beyond ±1 are snapped to ±1 (the reference solver's 1e-8).
-const SNAP: Real = 1e-8;
+/// Cosines up to this far beyond ±1 are snapped to ±1: round-off only. The reference solver
+/// snaps at 1e-8, but near the folded elbow (|a2| − |a3| = 28 mm from the shoulder) a cosine
+/// 1e-8 beyond −1 is a wrist centre about 2e-5 mm off, so a snapped "solution" would miss the
+/// pose by more than the 1e-6 mm the property test demands; at 1e-12 it is about 2e-9 mm.
+const SNAP: Real = 1e-12;
 /// Two solutions closer than this in every joint (rad) are one.
 const SAME_SOLUTION: Real = 1e-9;
 
