@@ -7,10 +7,10 @@ use axum::routing::post;
 
 use super::AppState;
 use super::error::{ApiError, ErrorBody};
-use super::jobs::accepted;
+use super::jobs::submit_spec;
 use super::json::ApiJson;
-use crate::jobs::{ErrorDetail, JobAccepted, JobKind, JobOutput, JobWork};
-use crate::planning::bench::{BenchProgress, BenchSpec, run_bench};
+use crate::jobs::{JobAccepted, JobKind, JobSpec, JobView};
+use crate::planning::bench::BenchSpec;
 
 /// Enqueues a benchmark; its progress counts finished runs, its result is a `BenchReport`.
 #[utoipa::path(post, path = "/v1/benchmarks", tag = "jobs", security(("bearer" = [])),
@@ -28,15 +28,7 @@ use crate::planning::bench::{BenchProgress, BenchSpec, run_bench};
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
 pub async fn submit(State(state): State<AppState>, ApiJson(spec): ApiJson<BenchSpec>) -> Result<Response, ApiError> {
     spec.validate()?;
-    let work: JobWork = Box::new(move |ctx| {
-        let per_run = spec.evaluations_per_run();
-        let progress = |p: BenchProgress| ctx.record(p.completed, p.total, f64::NAN, per_run * p.completed as u64);
-        run_bench(&spec, Some(ctx.cancel_flag()), &progress)
-            .map(|report| JobOutput::Benchmark(Box::new(report)))
-            .map_err(|e| ErrorDetail::from(&e))
-    });
-    let view = state.jobs.submit(JobKind::Benchmark, work)?;
-    Ok(accepted(&view))
+    submit_spec(&state, JobView::queued(JobKind::Benchmark), JobSpec::Benchmark(Box::new(spec))).await
 }
 
 /// `POST /v1/benchmarks`.

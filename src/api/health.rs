@@ -24,7 +24,7 @@ pub struct Health {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({"status": "ready", "workers": 2, "busy_workers": 0, "queue_depth": 0, "queue_capacity": 64}))]
 pub struct Readiness {
-    /// `ready`, or `shutting_down` (with status 503).
+    /// `ready`, `shutting_down` or `store_unavailable` (both with status 503).
     pub status: String,
     /// Worker threads.
     pub workers: usize,
@@ -43,16 +43,23 @@ pub async fn healthz() -> Json<Health> {
     Json(Health { status: "ok".to_owned(), version: env!("CARGO_PKG_VERSION").to_owned() })
 }
 
-/// Readiness: 200 while the service takes work, 503 once it is shutting down.
+/// Readiness: 200 while the service takes work, 503 once it is shutting down or while its
+/// shared job store does not answer.
 #[utoipa::path(get, path = "/readyz", tag = "operations", responses(
     (status = 200, description = "Taking work", body = Readiness),
-    (status = 503, description = "Shutting down", body = Readiness)))]
+    (status = 503, description = "Shutting down, or the shared job store is unreachable", body = Readiness)))]
 pub async fn readyz(State(state): State<AppState>) -> (StatusCode, Json<Readiness>) {
     let pool = state.jobs.pool().stats();
-    let down = state.shutting_down();
-    let status = if down { StatusCode::SERVICE_UNAVAILABLE } else { StatusCode::OK };
+    let label = if state.shutting_down() {
+        "shutting_down"
+    } else if !state.backend.store_ready().await {
+        "store_unavailable"
+    } else {
+        "ready"
+    };
+    let status = if label == "ready" { StatusCode::OK } else { StatusCode::SERVICE_UNAVAILABLE };
     let body = Readiness {
-        status: if down { "shutting_down" } else { "ready" }.to_owned(),
+        status: label.to_owned(),
         workers: pool.workers,
         busy_workers: pool.busy,
         queue_depth: pool.queued,

@@ -19,12 +19,14 @@ use uuid::Uuid;
 use super::AppState;
 use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
-use super::plan::timed_execute;
+use super::metrics::Metrics;
+use crate::error_code::ErrorCode;
 use crate::jobs::{
-    ErrorDetail, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobStatus, JobView, JobWork, ListQuery,
+    BackendError, ErrorDetail, Executor, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobSpec, JobStatus,
+    JobView, ListQuery,
 };
-use crate::plan::PlanRequest;
-use crate::plan::validate::validate;
+use crate::plan::{PlanRequest, PlanSpec, execute_spec};
+use crate::planning::bench::{BenchProgress, run_bench};
 use crate::planning::{Progress, RunControl};
 
 /// Default page size of `GET /v1/jobs`.
@@ -51,6 +53,54 @@ fn unknown(id: JobId) -> ApiError {
     ApiError::not_found(format!("no job with id `{id}` (unknown, or evicted after its TTL)"))
 }
 
+impl From<BackendError> for ApiError {
+    fn from(e: BackendError) -> Self {
+        match e {
+            BackendError::Enqueue(e) => e.into(),
+            BackendError::Unavailable(detail) => {
+                tracing::warn!(detail, "job store unavailable");
+                ApiError::with_status(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    ErrorDetail::new(ErrorCode::Overloaded, "the job store is unreachable; retry later"),
+                )
+            }
+            BackendError::Internal(detail) => ApiError::internal(&detail),
+        }
+    }
+}
+
+/// Runs a job's spec on a worker thread: a plan through the pipeline (its duration recorded in
+/// `metrics`), a benchmark through the Table 2 runner; progress goes to the job's context.
+pub fn executor(metrics: Arc<Metrics>) -> Executor {
+    Arc::new(move |spec, ctx| match spec {
+        JobSpec::Plan(plan) => {
+            let mut observer = |p: &Progress| ctx.report(p);
+            let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));
+            let started = std::time::Instant::now();
+            let outcome = execute_spec(plan, &mut control);
+            metrics.observe_plan_seconds(started.elapsed().as_secs_f64());
+            outcome.map(|r| JobOutput::Plan(Box::new(r))).map_err(|e| ErrorDetail::from(&e))
+        }
+        JobSpec::Benchmark(bench) => {
+            let per_run = bench.evaluations_per_run();
+            let progress = |p: BenchProgress| ctx.record(p.completed, p.total, f64::NAN, per_run * p.completed as u64);
+            run_bench(bench, Some(ctx.cancel_flag()), &progress)
+                .map(|report| JobOutput::Benchmark(Box::new(report)))
+                .map_err(|e| ErrorDetail::from(&e))
+        }
+    })
+}
+
+/// Queues `spec` as a job (`view` prepared by the caller, e.g. with its `arm`) and answers
+/// `202`; a replica that is shutting down answers `503`.
+pub async fn submit_spec(state: &AppState, view: JobView, spec: JobSpec) -> Result<Response, ApiError> {
+    if state.shutting_down() {
+        return Err(crate::jobs::SubmitError::ShuttingDown.into());
+    }
+    let view = state.backend.submit(view, spec, &state.executor).await?;
+    Ok(accepted(&view))
+}
+
 /// Enqueues a plan request as a job.
 #[utoipa::path(post, path = "/v1/jobs", tag = "jobs", security(("bearer" = [])),
     request_body = PlanRequest,
@@ -73,18 +123,9 @@ pub async fn submit(
     // A job runs at most the server's maximum deadline (counted from when it starts), so no
     // request can hold a worker without bound.
     request.deadline_ms = Some(state.config.deadline_ms(request.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
-    validate(&request)?;
-    let metrics = state.metrics.clone();
     let view = JobView { arm: request.arm.clone(), ..JobView::queued(JobKind::Plan) };
-    let work: JobWork = Box::new(move |ctx| {
-        let mut observer = |p: &Progress| ctx.report(p);
-        let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));
-        timed_execute(&metrics, &request, &mut control)
-            .map(|r| JobOutput::Plan(Box::new(r)))
-            .map_err(|e| ErrorDetail::from(&e))
-    });
-    let view = state.jobs.submit_view(view, work)?;
-    Ok(accepted(&view))
+    let spec = PlanSpec::new(request)?;
+    submit_spec(&state, view, JobSpec::Plan(Box::new(spec))).await
 }
 
 /// Paging and filter of `GET /v1/jobs`.
@@ -117,7 +158,7 @@ pub async fn list(
     if !(1..=MAX_PAGE).contains(&limit) {
         return Err(ApiError::invalid("limit", format!("must be between 1 and {MAX_PAGE}, got {limit}")));
     }
-    Ok(Json(state.store().list(&ListQuery { offset: params.offset, limit, status: params.status })))
+    Ok(Json(state.backend.list(&ListQuery { offset: params.offset, limit, status: params.status }).await?))
 }
 
 /// One job: status, progress, then result or error.
@@ -129,7 +170,7 @@ pub async fn list(
         (status = 404, description = "`NOT_FOUND`: unknown or evicted", body = ErrorBody)))]
 pub async fn get_job(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Json<JobView>, ApiError> {
     let id = job_id(&raw)?;
-    state.store().get(id).map(|v| Json(JobView::clone(&v))).ok_or_else(|| unknown(id))
+    state.backend.get(id).await?.map(Json).ok_or_else(|| unknown(id))
 }
 
 /// Cancels a job: a queued one at once, a running one within one optimiser iteration.
@@ -142,12 +183,12 @@ pub async fn get_job(State(state): State<AppState>, Path(raw): Path<String>) -> 
         (status = 404, description = "`NOT_FOUND`", body = ErrorBody)))]
 pub async fn cancel(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let id = job_id(&raw)?;
-    let before = state.store().get(id).ok_or_else(|| unknown(id))?;
+    let before = state.backend.get(id).await?.ok_or_else(|| unknown(id))?;
     if before.status.is_finished() {
-        return Ok((StatusCode::OK, Json(JobView::clone(&before))).into_response());
+        return Ok((StatusCode::OK, Json(before)).into_response());
     }
-    let view = state.jobs.cancel(id).ok_or_else(|| unknown(id))?;
-    Ok((StatusCode::ACCEPTED, Json(JobView::clone(&view))).into_response())
+    let view = state.backend.cancel(id).await?.ok_or_else(|| unknown(id))?;
+    Ok((StatusCode::ACCEPTED, Json(view)).into_response())
 }
 
 /// One Server-Sent Event as a client parses it.
@@ -167,16 +208,8 @@ fn event_of(view: &JobView) -> Event {
 }
 
 /// The job's updates as events, ending after the final state or at shutdown.
-fn job_events(rx: tokio::sync::watch::Receiver<Arc<JobView>>) -> impl Stream<Item = Result<Event, Infallible>> {
-    futures_util::stream::unfold(Some((rx, true)), |state| async move {
-        let (mut rx, first) = state?;
-        if !first && rx.changed().await.is_err() {
-            return None;
-        }
-        let view = rx.borrow_and_update().clone();
-        let next = (!view.status.is_finished()).then_some((rx, false));
-        Some((Ok(event_of(&view)), next))
-    })
+fn job_events(updates: crate::jobs::JobUpdates) -> impl Stream<Item = Result<Event, Infallible>> {
+    updates.map(|view: Arc<JobView>| Ok(event_of(&view)))
 }
 
 /// Server-Sent Events: `progress` events (the job without its result) as it runs, then one
@@ -190,8 +223,8 @@ fn job_events(rx: tokio::sync::watch::Receiver<Arc<JobView>>) -> impl Stream<Ite
         (status = 404, description = "`NOT_FOUND`", body = ErrorBody)))]
 pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let id = job_id(&raw)?;
-    let rx = state.store().subscribe(id).ok_or_else(|| unknown(id))?;
-    let stream = job_events(rx).take_until(state.shutdown_signal());
+    let updates = state.backend.updates(id).await?.ok_or_else(|| unknown(id))?;
+    let stream = job_events(updates).take_until(state.shutdown_signal());
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()).into_response())
 }
 

@@ -15,7 +15,7 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 
 use super::AppState;
-use crate::jobs::JobStatus;
+use crate::jobs::{JobBackend, JobStatus, StatusCounts};
 
 /// Upper bounds of the plan-duration histogram buckets (s).
 pub const PLAN_SECONDS_BUCKETS: [f64; 12] = [0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0];
@@ -53,7 +53,7 @@ impl Metrics {
         map.iter().filter(|((_, r, s), _)| r == route && *s == status).map(|(_, n)| n).sum()
     }
 
-    fn render(&self, state: &AppState) -> String {
+    fn render(&self, state: &AppState, counts: &StatusCounts) -> String {
         let mut out = String::new();
         out.push_str("# HELP eyrie_http_requests_total HTTP requests answered, by method, route and status.\n");
         out.push_str("# TYPE eyrie_http_requests_total counter\n");
@@ -78,7 +78,6 @@ impl Metrics {
         let sum = self.plan_sum_micros.load(Ordering::Relaxed) as f64 / 1e6;
         let _ = writeln!(out, "eyrie_plan_duration_seconds_sum {sum}\neyrie_plan_duration_seconds_count {total}");
         out.push_str("# HELP eyrie_jobs Jobs in the store, by state.\n# TYPE eyrie_jobs gauge\n");
-        let counts = state.store().counts();
         for status in JobStatus::ALL {
             let _ = writeln!(out, "eyrie_jobs{{state=\"{}\"}} {}", status.as_str(), counts.get(status));
         }
@@ -129,7 +128,13 @@ pub async fn count_requests(State(state): State<AppState>, request: Request, nex
 #[utoipa::path(get, path = "/metrics", tag = "operations",
     responses((status = 200, description = "Prometheus text format 0.0.4", content_type = "text/plain", body = String)))]
 pub async fn metrics(State(state): State<AppState>) -> impl IntoResponse {
-    ([(header::CONTENT_TYPE, "text/plain; version=0.0.4; charset=utf-8")], state.metrics.render(&state))
+    // With a shared store the job counts cover every replica; unreachable, they read 0.
+    let counts = state.backend.counts().await.unwrap_or_default();
+    let mut text = state.metrics.render(&state, &counts);
+    if let JobBackend::Redis(redis) = &state.backend {
+        text.push_str(&redis.metrics_text().await);
+    }
+    ([(header::CONTENT_TYPE, "text/plain; version=0.0.4; charset=utf-8")], text)
 }
 
 /// `GET /metrics`.

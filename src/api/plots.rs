@@ -114,7 +114,7 @@ pub async fn figure(
     let Some(figure) = Figure::parse(&file) else {
         return Err(ApiError::not_found(format!("no figure `{file}`: choose convergence.svg, path.svg or joints.svg")));
     };
-    let job = state.store().get(id).ok_or_else(|| ApiError::not_found(format!("no job with id `{id}`")))?;
+    let job = state.backend.get(id).await?.ok_or_else(|| ApiError::not_found(format!("no job with id `{id}`")))?;
     let Some(output) = &job.result else {
         let status = job.status;
         let message = if status == JobStatus::Succeeded {

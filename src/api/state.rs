@@ -7,7 +7,8 @@ use tokio::sync::watch;
 
 use super::error::ApiError;
 use super::metrics::Metrics;
-use crate::jobs::{JobRunner, JobStore, MemoryStore, WorkerPool};
+use crate::jobs::redis::RedisJobs;
+use crate::jobs::{Executor, JobBackend, JobRunner, JobStore, MemoryStore, WorkerPool};
 
 /// Default queue capacity of the worker pool (tasks waiting for a worker).
 pub const DEFAULT_QUEUE: usize = 64;
@@ -92,6 +93,10 @@ pub struct AppState {
     /// Request and planning counters.
     pub metrics: Arc<Metrics>,
     shutdown: Arc<watch::Sender<bool>>,
+    /// Where jobs live and run: this process (the default) or Redis, shared by replicas.
+    pub backend: JobBackend,
+    /// Runs a job's spec on a worker (plans and benchmarks), whichever backend holds it.
+    pub executor: Executor,
 }
 
 impl AppState {
@@ -104,12 +109,21 @@ impl AppState {
     /// State with any job store.
     pub fn with_store(config: ServiceConfig, store: Arc<dyn JobStore>) -> Self {
         let pool = Arc::new(WorkerPool::new(config.workers, config.queue));
+        let jobs = Arc::new(JobRunner::new(store, pool));
+        let metrics = Arc::new(Metrics::default());
         Self {
             config: Arc::new(config),
-            jobs: Arc::new(JobRunner::new(store, pool)),
-            metrics: Arc::new(Metrics::default()),
+            backend: JobBackend::Memory(jobs.clone()),
+            executor: super::jobs::executor(metrics.clone()),
+            jobs,
+            metrics,
             shutdown: Arc::new(watch::channel(false).0),
         }
+    }
+
+    /// The same state with jobs in Redis (the pool stays this process's).
+    pub fn with_redis(self, redis: Arc<RedisJobs>) -> Self {
+        Self { backend: JobBackend::Redis(redis), ..self }
     }
 
     /// Runs `f` on the worker pool (CPU work never runs on the async runtime) and awaits it;

@@ -14,6 +14,9 @@ use crate::api::state::{
     DEFAULT_QUEUE,
 };
 use crate::api::{AppState, ServiceConfig, app, openapi};
+use crate::jobs::JobBackend;
+use crate::jobs::redis::settings::default_replica_id;
+use crate::jobs::redis::{RedisJobs, RedisSettings};
 
 /// Log line format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -67,6 +70,22 @@ pub struct ServeArgs {
     /// Print the OpenAPI document and exit.
     #[arg(long, hide = true)]
     pub print_openapi: bool,
+    /// Job store: `memory` (this process only), or Redis shared by replicas
+    /// (`redis://host:port/db`, `rediss://…`, `redis+unix:///path`).
+    #[arg(long, env = "EYRIE_STORE", default_value = "memory")]
+    pub store: String,
+    /// This replica's unique name in the shared queue (default: host name + process id).
+    #[arg(long, env = "EYRIE_REPLICA_ID")]
+    pub replica_id: Option<String>,
+    /// How long a running job may go without a heartbeat before another replica takes it (ms).
+    #[arg(long, env = "EYRIE_LEASE_MS", default_value_t = 15_000)]
+    pub lease_ms: u64,
+    /// How often a running job's lease is renewed and its cancel flag read (ms).
+    #[arg(long, env = "EYRIE_HEARTBEAT_MS", default_value_t = 5_000)]
+    pub heartbeat_ms: u64,
+    /// Most runs of one job (takeovers and hand-backs count); past it the job fails.
+    #[arg(long, env = "EYRIE_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
 }
 
 impl ServeArgs {
@@ -84,6 +103,26 @@ impl ServeArgs {
             api_token: self.api_token.clone().filter(|t| !t.is_empty()),
             cors_origins: self.cors_origins.iter().map(|o| o.trim().to_owned()).filter(|o| !o.is_empty()).collect(),
         }
+    }
+}
+
+impl ServeArgs {
+    /// The Redis settings when `--store` names Redis (checked), `None` for `memory`.
+    pub fn redis_settings(&self) -> Result<Option<RedisSettings>, String> {
+        if self.store == "memory" {
+            return Ok(None);
+        }
+        let settings = RedisSettings {
+            url: self.store.clone(),
+            replica_id: self.replica_id.clone().unwrap_or_else(default_replica_id),
+            lease: Duration::from_millis(self.lease_ms),
+            heartbeat: Duration::from_millis(self.heartbeat_ms),
+            max_attempts: self.max_attempts,
+            max_jobs: self.max_jobs,
+            job_ttl: Duration::from_secs(self.job_ttl_secs),
+        };
+        settings.check()?;
+        Ok(Some(settings))
     }
 }
 
@@ -135,11 +174,19 @@ async fn drain(state: &AppState, grace: Duration) -> bool {
 
 async fn serve(args: ServeArgs) -> Result<(), String> {
     let config = args.config();
+    let redis = args.redis_settings()?;
     let listener =
         tokio::net::TcpListener::bind(args.bind).await.map_err(|e| format!("cannot bind {}: {e}", args.bind))?;
     let local = listener.local_addr().map_err(|e| e.to_string())?;
     tracing::info!(addr = %local, workers = config.workers, queue = config.queue, auth = config.api_token.is_some(), "listening");
-    let state = AppState::new(config);
+    let mut state = AppState::new(config);
+    if let Some(settings) = redis {
+        let replica = settings.replica_id.clone();
+        let jobs = RedisJobs::connect(settings, state.jobs.pool().clone(), state.executor.clone()).await?;
+        jobs.start();
+        tracing::info!(replica, "jobs live in Redis, shared with the other replicas");
+        state = state.with_redis(jobs);
+    }
     let evict_every = (state.config.job_ttl / 10).clamp(Duration::from_secs(1), Duration::from_secs(60));
     let store = state.store().clone();
     tokio::spawn(async move {
@@ -168,7 +215,12 @@ async fn serve(args: ServeArgs) -> Result<(), String> {
             Some(Err(e)) => Err(e.to_string()),
         };
     }
-    let clean = drain(&state, Duration::from_secs(args.shutdown_grace_secs)).await;
+    let grace = Duration::from_secs(args.shutdown_grace_secs);
+    if let JobBackend::Redis(jobs) = &state.backend {
+        // Unstarted jobs go back to the queue at once; running ones get the grace period.
+        jobs.shutdown(grace).await;
+    }
+    let clean = drain(&state, grace).await;
     if finished.is_none() && tokio::time::timeout(Duration::from_secs(5), server).await.is_err() {
         tracing::warn!("connections still open after the drain; closing them");
     }

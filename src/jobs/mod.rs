@@ -1,13 +1,19 @@
-//! Jobs: job model, bounded store, bounded worker pool, cancellation.
+//! Jobs: job model, bounded store, bounded worker pool, cancellation; the Redis store shared by
+//! replicas.
 
+pub mod backend;
 pub mod memory;
 pub mod model;
 pub mod pool;
+pub mod redis;
 pub mod runner;
+pub mod spec;
 pub mod store;
 
+pub use backend::{BackendError, JobBackend, JobUpdates};
 pub use memory::MemoryStore;
 pub use model::{ErrorDetail, JobAccepted, JobId, JobKind, JobLinks, JobOutput, JobProgress, JobStatus, JobView};
 pub use pool::{PoolStats, SubmitError, WorkerPool};
-pub use runner::{EnqueueError, JobContext, JobRunner, JobWork};
+pub use runner::{EnqueueError, JobContext, JobRunner, JobWork, ProgressSink};
+pub use spec::{Executor, JobSpec};
 pub use store::{JobPage, JobStore, ListQuery, StatusCounts, StoreError};

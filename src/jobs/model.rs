@@ -205,6 +205,13 @@ pub struct JobView {
     /// `/v1/jobs/{id}/plots/joints.svg` draws that arm's limits.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<ArmSpec>,
+    /// The replica that runs or ran it (with a shared store; absent in a single process).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replica: Option<String>,
+    /// Which run this is: 0 while never started, 1 for the first, 2 after a takeover or a
+    /// hand-back, up to the server's maximum attempts.
+    #[serde(default)]
+    pub attempt: u32,
 }
 
 impl JobView {
@@ -223,6 +230,8 @@ impl JobView {
             error: None,
             links: JobLinks::of(id),
             arm: None,
+            replica: None,
+            attempt: 0,
         }
     }
 
@@ -240,6 +249,8 @@ impl JobView {
             error: self.error.clone(),
             links: self.links.clone(),
             arm: None,
+            replica: self.replica.clone(),
+            attempt: self.attempt,
         }
     }
 }

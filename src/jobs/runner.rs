@@ -30,16 +30,24 @@ pub enum EnqueueError {
     Store(#[from] StoreError),
 }
 
+/// Where a job's progress reports go (the store, or a channel to the lease task).
+pub type ProgressSink = Box<dyn Fn(JobProgress) + Send + Sync>;
+
 /// What a running job sees: its cancellation flag and a progress reporter.
 pub struct JobContext {
-    id: JobId,
-    store: Arc<dyn JobStore>,
+    sink: ProgressSink,
     cancel: Arc<AtomicBool>,
     started: Instant,
     last_report: Mutex<Option<Instant>>,
 }
 
 impl JobContext {
+    /// A context whose progress goes to `sink` (throttled to [`PROGRESS_INTERVAL`]); the run
+    /// starts now.
+    pub fn with_sink(cancel: Arc<AtomicBool>, sink: ProgressSink) -> Self {
+        Self { sink, cancel, started: Instant::now(), last_report: Mutex::new(None) }
+    }
+
     /// The job's cancellation flag (raised by `DELETE /v1/jobs/{id}` or at shutdown).
     pub fn cancel_flag(&self) -> &AtomicBool {
         &self.cancel
@@ -64,12 +72,7 @@ impl JobContext {
             *last = Some(now);
         }
         let p = Progress { iteration: done, iterations: total, best_fitness, evaluations };
-        let progress = JobProgress::from_optimizer(&p, self.started.elapsed().as_secs_f64() * 1e3);
-        self.store.update(self.id, &mut |v| {
-            if v.status == JobStatus::Running {
-                v.progress = progress;
-            }
-        });
+        (self.sink)(JobProgress::from_optimizer(&p, self.started.elapsed().as_secs_f64() * 1e3));
     }
 }
 
@@ -143,13 +146,15 @@ impl JobRunner {
             return Err(EnqueueError::Store(StoreError::Full { capacity: 0 }));
         };
         let finisher = Finisher { id, store: self.store.clone(), started: false, done: false };
-        let ctx = JobContext {
-            id,
-            store: self.store.clone(),
-            cancel: cancel.clone(),
-            started: Instant::now(),
-            last_report: Mutex::new(None),
-        };
+        let sink_store = self.store.clone();
+        let sink: ProgressSink = Box::new(move |progress| {
+            sink_store.update(id, &mut |v| {
+                if v.status == JobStatus::Running {
+                    v.progress = progress;
+                }
+            });
+        });
+        let ctx = JobContext::with_sink(cancel.clone(), sink);
         let task = Box::new(move || {
             let mut finisher = finisher;
             let store = finisher.store.clone();
@@ -167,6 +172,7 @@ impl JobRunner {
             store.update(id, &mut |v| {
                 v.status = JobStatus::Running;
                 v.started_at_ms = Some(now_ms());
+                v.attempt = 1;
             });
             let outcome = work(&ctx);
             match outcome {

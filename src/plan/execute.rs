@@ -6,8 +6,8 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use super::validate::{Validated, validate};
-use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
+use super::validate::Validated;
+use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult, PlanSpec};
 use crate::geometry::segment_sphere::P3;
 use crate::math::Real;
 use crate::planning::refine::{RefineOptions, refine};
@@ -18,11 +18,22 @@ use crate::planning::{Budget, PointProblem, RunControl, StopReason, registry};
 /// `deadline_ms` past → [`PlanError::TimedOut`]; flag raised → [`PlanError::Cancelled`].
 pub fn execute(request: &PlanRequest, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
     let started = Instant::now();
-    let valid = validate(request)?;
+    let spec = PlanSpec::new(request.clone())?;
+    run_spec(&spec, control, started)
+}
+
+/// Plans a spec validated earlier (a job's): the pipeline's only input, never validated again.
+/// The deadline counts from now.
+pub fn execute_spec(spec: &PlanSpec, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    run_spec(spec, control, Instant::now())
+}
+
+fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> Result<PlanResult, PlanError> {
+    let (request, valid) = (spec.request(), spec.resolved());
     let deadline = request.deadline_ms.map(|ms| started + Duration::from_millis(ms));
     match valid.mode {
-        Mode::Point => plan_point_mode(request, &valid, control, started, deadline),
-        Mode::Arm => plan_arm_mode(request, &valid, control, started, deadline),
+        Mode::Point => plan_point_mode(request, valid, control, started, deadline),
+        Mode::Arm => plan_arm_mode(request, valid, control, started, deadline),
     }
 }
 

@@ -7,9 +7,11 @@ pub mod execute;
 pub mod motion_step;
 pub mod request;
 pub mod result;
+pub mod spec;
 pub mod validate;
 
 pub use error::PlanError;
-pub use execute::execute;
+pub use execute::{execute, execute_spec};
 pub use request::{Bounds, Endpoint, Mode, PlanRequest};
 pub use result::{PathReport, PlanResult, Warning};
+pub use spec::PlanSpec;

@@ -15,7 +15,7 @@ use crate::scenarios;
 pub const MIN_POPULATION: usize = 2;
 
 /// A request after validation: everything resolved and checked.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validated {
     /// The mode to plan in.
     pub mode: Mode,

@@ -1,0 +1,35 @@
+//! What a job computes, as data: the validated plan spec or the benchmark spec. Stored with the
+//! job, so that any replica rebuilds the work from it.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::model::{ErrorDetail, JobKind, JobOutput};
+use super::runner::JobContext;
+use crate::plan::PlanSpec;
+use crate::planning::bench::BenchSpec;
+
+/// A job's work as data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "spec", rename_all = "snake_case")]
+pub enum JobSpec {
+    /// A plan request, validated once when it was submitted.
+    Plan(Box<PlanSpec>),
+    /// A Table 2 benchmark run, validated when it was submitted.
+    Benchmark(Box<BenchSpec>),
+}
+
+impl JobSpec {
+    /// The kind of job this spec makes.
+    pub fn kind(&self) -> JobKind {
+        match self {
+            JobSpec::Plan(_) => JobKind::Plan,
+            JobSpec::Benchmark(_) => JobKind::Benchmark,
+        }
+    }
+}
+
+/// Runs a job's spec on a worker thread, reporting through the context. The service provides
+/// it (it also records the plan-duration metric).
+pub type Executor = Arc<dyn Fn(&JobSpec, &JobContext) -> Result<JobOutput, ErrorDetail> + Send + Sync>;
