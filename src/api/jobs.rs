@@ -22,8 +22,8 @@ use super::json::ApiJson;
 use super::metrics::Metrics;
 use crate::error_code::ErrorCode;
 use crate::jobs::{
-    BackendError, ErrorDetail, Executor, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobSpec, JobStatus,
-    JobView, ListQuery,
+    BackendError, ErrorDetail, Executor, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobSpec, JobStatus, JobView,
+    ListQuery,
 };
 use crate::plan::{PlanRequest, PlanSpec, execute_spec};
 use crate::planning::bench::{BenchProgress, run_bench};

@@ -10,9 +10,9 @@ use std::time::Duration;
 use futures_util::StreamExt;
 use tokio::sync::watch;
 
+use super::RedisJobs;
 use super::keys::{self, Record};
 use super::worker::Reason;
-use super::RedisJobs;
 use crate::jobs::backend::{BackendError, JobUpdates};
 use crate::jobs::model::JobId;
 
@@ -122,7 +122,8 @@ pub async fn listen(jobs: Arc<RedisJobs>) {
     loop {
         match jobs.client.get_async_pubsub().await {
             Ok(mut pubsub) => {
-                let subscribed = pubsub.psubscribe(keys::EVENTS_PATTERN).await.and(pubsub.subscribe(keys::CANCEL_CHANNEL).await);
+                let subscribed =
+                    pubsub.psubscribe(keys::EVENTS_PATTERN).await.and(pubsub.subscribe(keys::CANCEL_CHANNEL).await);
                 match subscribed {
                     Ok(()) => {
                         tracing::debug!("subscribed to job events and cancels");

@@ -316,7 +316,8 @@ impl RedisJobs {
         ];
         let mut out = String::new();
         for (name, kind, help, value) in gauges {
-            let _ = writeln!(out, "# HELP {name} {help}\n# TYPE {name} {kind}\n{name}{{replica=\"{replica}\"}} {value}");
+            let _ =
+                writeln!(out, "# HELP {name} {help}\n# TYPE {name} {kind}\n{name}{{replica=\"{replica}\"}} {value}");
         }
         out
     }

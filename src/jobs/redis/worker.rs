@@ -117,7 +117,11 @@ impl RedisJobs {
     async fn take(self: &Arc<Self>, entry: &str, id: Option<JobId>, takeover: bool) -> redis::RedisResult<bool> {
         let mut conn = self.conn.clone();
         let Some(id) = id else {
-            let _: () = redis::pipe().xack(keys::queue(), keys::GROUP, &[entry]).xdel(keys::queue(), &[entry]).query_async(&mut conn).await?;
+            let _: () = redis::pipe()
+                .xack(keys::queue(), keys::GROUP, &[entry])
+                .xdel(keys::queue(), &[entry])
+                .query_async(&mut conn)
+                .await?;
             return Ok(false);
         };
         let max = self.settings.max_attempts;
@@ -142,7 +146,11 @@ impl RedisJobs {
         let claim: Vec<i64> = scripts::invocation(&scripts::CLAIM, id, &args).invoke_async(&mut conn).await?;
         match claim.first().copied() {
             Some(-1) => {
-                let _: () = redis::pipe().xack(keys::queue(), keys::GROUP, &[entry]).xdel(keys::queue(), &[entry]).query_async(&mut conn).await?;
+                let _: () = redis::pipe()
+                    .xack(keys::queue(), keys::GROUP, &[entry])
+                    .xdel(keys::queue(), &[entry])
+                    .query_async(&mut conn)
+                    .await?;
                 Ok(false)
             }
             Some(token) if token > 0 => {
@@ -151,7 +159,8 @@ impl RedisJobs {
                     self.stats.taken_over.fetch_add(1, Ordering::Relaxed);
                 }
                 tracing::info!(job = %id, token, attempt, takeover, "claimed");
-                let spec: Option<String> = redis::cmd("HGET").arg(keys::job(id)).arg("spec").query_async(&mut conn).await?;
+                let spec: Option<String> =
+                    redis::cmd("HGET").arg(keys::job(id)).arg("spec").query_async(&mut conn).await?;
                 let spec: Result<JobSpec, String> = spec
                     .ok_or_else(|| "no spec".to_owned())
                     .and_then(|s| serde_json::from_str(&s).map_err(|e| e.to_string()));
@@ -433,10 +442,11 @@ pub async fn sweep(jobs: Arc<RedisJobs>) {
         tick.tick().await;
         let cutoff = now_ms().saturating_sub(u64::try_from(jobs.settings.job_ttl.as_millis()).unwrap_or(u64::MAX));
         let mut conn = jobs.conn.clone();
-        let swept: Result<i64, BackendError> = scripts::invocation(&scripts::EVICT, uuid::Uuid::nil(), &[&cutoff.to_string()])
-            .invoke_async(&mut conn)
-            .await
-            .map_err(|e| unavailable(&e));
+        let swept: Result<i64, BackendError> =
+            scripts::invocation(&scripts::EVICT, uuid::Uuid::nil(), &[&cutoff.to_string()])
+                .invoke_async(&mut conn)
+                .await
+                .map_err(|e| unavailable(&e));
         if let Err(e) = swept {
             tracing::debug!(error = %e, "sweep");
         }
