@@ -166,7 +166,9 @@ fn durations(name: &str, request: &PlanRequest) -> [f64; 4] {
     let new = time_path_blended(joints, v, a, 1.0, 1.0, DEFAULT_MAX_DEVIATION).expect("timed");
     let blended = BlendedPath::new(joints, DEFAULT_MAX_DEVIATION);
     let reference = if blended.arcs() > 0 { copp_reference(&blended, v, a, 4000) } else { old };
-    assert!(traj.duration <= old + 1e-12, "{name}: returned {} > stop-at-corners {old}", traj.duration);
+    // The returned duration is on the `dt` grid: rounded up to a whole number of periods.
+    let on_grid = |t: f64| (t / request.dt - 1e-9).ceil() * request.dt;
+    assert!(traj.duration <= on_grid(old) + 1e-12, "{name}: returned {} > stop-at-corners {old}", traj.duration);
     if blended.arcs() > 0 {
         assert!(new.duration() < old, "{name}: blending is no faster ({} vs {old})", new.duration());
         let ratio = new.duration() / reference;

@@ -6,6 +6,7 @@ pub mod arms;
 pub mod auth;
 pub mod benchmarks;
 pub mod error;
+pub mod exports;
 pub mod health;
 pub mod jobs;
 pub mod json;
@@ -98,6 +99,7 @@ pub fn routes() -> Router<AppState> {
         .merge(jobs::router())
         .merge(benchmarks::router())
         .merge(plots::router())
+        .merge(exports::router())
         .merge(kinematics::router())
         .merge(arms::router())
         .merge(scenarios::router())

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
 
-use super::{AppState, arms, benchmarks, health, jobs, kinematics, metrics, plan, plots, scenarios, state};
+use super::{AppState, arms, benchmarks, exports, health, jobs, kinematics, metrics, plan, plots, scenarios, state};
 use crate::limits;
 
 struct BearerToken;
@@ -37,6 +37,7 @@ impl Modify for BearerToken {
     paths(
         plan::plan, plan::batch,
         jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, benchmarks::submit, plots::figure,
+        exports::trajectory_csv, exports::trajectory_urscript,
         kinematics::fk, kinematics::ik, kinematics::workspace,
         arms::default_arm, scenarios::list, scenarios::get_one,
         health::healthz, health::readyz, metrics::metrics, openapi_json,

@@ -3,7 +3,8 @@
 //! `{"error": {code, message, field, details}}` with exit code 2. With `--plots DIR` it also
 //! writes the figures `/v1/jobs/{id}/plots/*.svg` serves: `convergence.svg`, `path.svg` and,
 //! when the plan has a trajectory, `joints.svg` (a figure that cannot be written: `eyrie: …` on
-//! stderr, exit code 2).
+//! stderr, exit code 2). With `--trajectory-csv FILE` it writes the trajectory as the CSV
+//! `/v1/jobs/{id}/trajectory.csv` serves.
 
 use std::io::Read;
 use std::process::ExitCode;
@@ -23,6 +24,10 @@ pub struct PlanArgs {
     /// a trajectory) into this folder, created when missing.
     #[arg(long, value_name = "DIR")]
     pub plots: Option<std::path::PathBuf>,
+    /// Also write the trajectory as CSV (`time`, then position, velocity and acceleration per
+    /// joint, one row per sample) into this file.
+    #[arg(long, value_name = "FILE")]
+    pub trajectory_csv: Option<std::path::PathBuf>,
 }
 
 /// Prints `error` as the API's error document on stderr and returns exit code 2.
@@ -63,6 +68,15 @@ pub fn run(args: &PlanArgs) -> ExitCode {
             Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
             Err(e) => return super::fail(&e.to_string()),
         }
+    }
+    if let Some(file) = &args.trajectory_csv {
+        let Some(trajectory) = &result.trajectory else {
+            return super::fail("the plan has no trajectory, so no CSV was written");
+        };
+        if let Err(e) = std::fs::write(file, crate::motion::export::to_csv(trajectory)) {
+            return super::fail(&format!("{}: {e}", file.display()));
+        }
+        eprintln!("eyrie: wrote {}", file.display());
     }
     super::print_json(&result)
 }

@@ -8,6 +8,8 @@ use crate::math::{Iso3, Real, TAU, UnitQuat, Vec3};
 
 /// Most joints an arm may have.
 pub const MAX_JOINTS: usize = 12;
+/// Longest joint name (characters).
+pub const MAX_JOINT_NAME: usize = 64;
 /// Largest length (mm) accepted anywhere in an arm description: ±10 m.
 pub const MAX_LENGTH_MM: Real = 10_000.0;
 
@@ -91,6 +93,13 @@ pub struct ArmSpec {
     /// Fixed flange-to-tool transform; identity when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<ToolTransform>,
+    /// Jerk limit per joint (rad/s³); when set, trajectories are jerk-limited.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_jerk: Option<Vec<Real>>,
+    /// Joint names, one per joint (at most 64 characters each, distinct); `joint_1` …
+    /// `joint_n` when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_names: Option<Vec<String>>,
 }
 
 fn default_name() -> String {
@@ -130,6 +139,8 @@ impl ArmSpec {
             max_acceleration: vec![10.0; 6],
             link_radius: 30.0,
             tool: None,
+            max_jerk: None,
+            joint_names: None,
         }
     }
 
@@ -138,9 +149,12 @@ impl ArmSpec {
         self.dh.len()
     }
 
-    /// Joint names, `joint_1` … `joint_n`.
+    /// Joint names: `joint_names`, else `joint_1` … `joint_n`.
     pub fn joint_names(&self) -> Vec<String> {
-        (1..=self.dof()).map(|i| format!("joint_{i}")).collect()
+        match &self.joint_names {
+            Some(names) => names.clone(),
+            None => (1..=self.dof()).map(|i| format!("joint_{i}")).collect(),
+        }
     }
 
     /// The tool transform, identity when none is set.
@@ -174,13 +188,30 @@ impl ArmSpec {
                 ));
             }
         }
-        for (field, values) in [("max_velocity", &self.max_velocity), ("max_acceleration", &self.max_acceleration)] {
+        let jerk = self.max_jerk.as_ref();
+        let rates = [("max_velocity", Some(&self.max_velocity)), ("max_acceleration", Some(&self.max_acceleration))];
+        for (field, values) in rates.into_iter().chain([("max_jerk", jerk)]).filter_map(|(f, v)| v.map(|v| (f, v))) {
             same_len(&format!("{prefix}.{field}"), values.len(), n)?;
             for (i, &v) in values.iter().enumerate() {
                 if !v.is_finite() || v <= 0.0 || v > 1.0e6 {
                     return Err(KinematicsError::field(
                         format!("{prefix}.{field}[{i}]"),
                         format!("must be a positive finite number up to 1e6, got {v}"),
+                    ));
+                }
+            }
+        }
+        if let Some(names) = &self.joint_names {
+            same_len(&format!("{prefix}.joint_names"), names.len(), n)?;
+            for (i, name) in names.iter().enumerate() {
+                let field = format!("{prefix}.joint_names[{i}]");
+                if name.is_empty() || name.chars().count() > MAX_JOINT_NAME || name.chars().any(char::is_control) {
+                    return Err(KinematicsError::field(field, "must be 1 to 64 printable characters"));
+                }
+                if names[..i].contains(name) {
+                    return Err(KinematicsError::field(
+                        field,
+                        format!("`{name}` is already the name of another joint"),
                     ));
                 }
             }

@@ -6,11 +6,17 @@
 //! polyline, so it is returned only when its samples pass [`verify_trajectory`] (limits and the
 //! certified collision re-check between samples). When every blended attempt fails, the exact
 //! polyline timing ([`time_path`], at rest at every waypoint) is used and verified in turn.
+//!
+//! **Under a jerk limit** (the arm's `max_jerk`), the path is timed by jerk-limited S-curves
+//! that stop at every waypoint ([`time_path_jerk`]), so it stays on the certified polyline.
+//! Every delivery is also checked for the controller's clock and the jerk
+//! ([`verify_clock`]).
 
 use super::blend::DEFAULT_MAX_DEVIATION;
 use super::collision::CollisionModel;
-use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended};
+use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk};
 use super::verify::verify_trajectory;
+use super::verify_clock::verify_clock;
 use crate::kinematics::ArmSpec;
 use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
@@ -30,6 +36,8 @@ pub struct Delivered {
     pub dt: Real,
     /// The timing that passed verification.
     pub timing: TimingMethod,
+    /// Start and end times (s) of the motions between stops, for a jerk-limited timing.
+    pub motion_times: Option<Vec<(Real, Real)>>,
 }
 
 /// The scaling factors and sample period (s) of one delivery.
@@ -51,10 +59,13 @@ fn finish(
     let (vs, acc) = (settings.velocity_scaling, settings.acceleration_scaling);
     let min = verify_trajectory(&trajectory, arm, vs, acc, model, start, goal)
         .map_err(|e| format!("trajectory verification failed: {e}"))?;
+    let jerk: Option<Vec<Real>> =
+        arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * settings.acceleration_scaling).collect());
+    verify_clock(&trajectory, dt, jerk.as_deref()).map_err(|e| format!("trajectory verification failed: {e}"))?;
     trajectory.min_clearance = if min.is_finite() { min } else { Real::MAX };
     let mut pts = Vec::new();
     let tool_path = trajectory.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect();
-    Ok(Delivered { trajectory, tool_path, dt, timing: timed.method() })
+    Ok(Delivered { trajectory, tool_path, dt, timing: timed.method(), motion_times: timed.motion_times() })
 }
 
 /// Times `joints` (rad) under the arm's limits × the scaling factors, samples every `dt` (s) and
@@ -74,6 +85,11 @@ pub fn deliver(
     };
     let settings = Settings { velocity_scaling, acceleration_scaling, dt };
     let (v, a) = (&arm.max_velocity, &arm.max_acceleration);
+    if let Some(j) = &arm.max_jerk {
+        let timed = time_path_jerk(joints, v, a, j, velocity_scaling, acceleration_scaling, dt, MAX_TRAJECTORY_POINTS)
+            .map_err(|e| e.to_string())?;
+        return finish(arm, model, &timed, (start, goal), &settings);
+    }
     for max_deviation in BLEND_DEVIATIONS {
         let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {
             continue;

@@ -8,10 +8,14 @@ pub mod certificate;
 pub mod collision;
 pub mod deliver;
 pub mod endpoint;
+pub mod export;
 pub mod follow;
+pub mod jerk_timing;
 pub mod phase;
+pub mod scurve;
 pub mod timing;
 pub mod trajectory;
 pub mod verify;
+pub mod verify_clock;
 
 pub use trajectory::{Trajectory, TrajectoryPoint};

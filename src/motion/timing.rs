@@ -21,6 +21,7 @@
 //! (TOTG with zero blend radius); it is the fallback.
 
 use super::blend::{BlendedPath, Jet};
+use super::jerk_timing::JerkPath;
 use super::phase::Profile;
 use crate::math::Real;
 use crate::motion::{Trajectory, TrajectoryPoint};
@@ -69,12 +70,15 @@ pub enum TimingMethod {
         /// Largest distance of a blend from its corner (rad, joint-space Euclidean).
         max_deviation: Real,
     },
+    /// Jerk-limited S-curves, at rest at every waypoint, on the `dt` grid ([`time_path_jerk`]).
+    JerkLimited,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 enum Kind {
     Polyline(Vec<Piece>),
     Blended { path: Box<BlendedPath>, profile: Box<Profile>, max_deviation: Real },
+    Jerk(Box<JerkPath>),
 }
 
 /// A time-parameterised joint path, evaluated analytically.
@@ -122,6 +126,14 @@ pub enum TimingError {
         value: Real,
         /// The limit (same unit).
         limit: Real,
+    },
+    /// A jerk limit is not positive and finite.
+    #[error("joint {joint}: jerk limit {jerk} rad/s³ must be positive")]
+    BadJerk {
+        /// Joint index.
+        joint: usize,
+        /// Its jerk limit after scaling (rad/s³).
+        jerk: Real,
     },
 }
 
@@ -171,6 +183,27 @@ pub fn time_path_blended(
     })
 }
 
+/// Times `path` (rad) with jerk-limited S-curves, at rest at every waypoint, on a `dt` (s)
+/// grid of at most `max_points` samples ([`super::jerk_timing`]). Velocity and acceleration
+/// limits are scaled by their factors, the jerk limit by `acceleration_scaling`.
+#[allow(clippy::too_many_arguments)]
+pub fn time_path_jerk(
+    path: &[Vec<Real>],
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    max_jerk: &[Real],
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+    dt: Real,
+    max_points: usize,
+) -> Result<TimedPath, TimingError> {
+    let end = path.last().ok_or(TimingError::Empty)?.clone();
+    let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
+    let jmax: Vec<Real> = max_jerk.iter().map(|j| j * acceleration_scaling).collect();
+    let jerk = JerkPath::new(path, &vmax, &amax, &jmax, dt, max_points)?;
+    Ok(TimedPath { duration: jerk.duration(), end, kind: Kind::Jerk(Box::new(jerk)) })
+}
+
 /// Times `path` (rad, start and goal included) under `max_velocity`·`velocity_scaling` and
 /// `max_acceleration`·`acceleration_scaling` (rad/s, rad/s²), rest to rest at each waypoint.
 pub fn time_path(
@@ -215,6 +248,7 @@ impl TimedPath {
         match self.kind {
             Kind::Polyline(_) => TimingMethod::Polyline,
             Kind::Blended { max_deviation, .. } => TimingMethod::Blended { max_deviation },
+            Kind::Jerk(_) => TimingMethod::JerkLimited,
         }
     }
 
@@ -261,32 +295,62 @@ impl TimedPath {
                     positions: jet.q,
                 }
             }
+            Kind::Jerk(jerk) => jerk.sample(t),
         }
     }
 
-    /// Samples every `dt` seconds plus the final instant, at most `max_points` samples (`dt`
-    /// grows to fit, and the period used is returned). The last sample is the goal exactly.
+    /// Start and end times (s) of the motions between stops, when the timing stops at every
+    /// waypoint on the grid (jerk-limited); `None` otherwise.
+    pub fn motion_times(&self) -> Option<Vec<(Real, Real)>> {
+        match &self.kind {
+            Kind::Jerk(jerk) => Some(jerk.motion_times()),
+            _ => None,
+        }
+    }
+
+    /// Samples at exactly `k·dt`, the last one included: the duration is rounded up to a whole
+    /// number `N` of periods by the uniform time scaling `t ↦ t T/(N dt)` (velocities × `r`,
+    /// accelerations × `r²`, `r ≤ 1`, so every limit still holds). At most `max_points`
+    /// samples (`dt` grows to fit, and the period used is returned). The last sample is the
+    /// goal exactly, at rest. Returns the trajectory and its period (s).
     pub fn sampled(&self, joint_names: Vec<String>, dt: Real, max_points: usize) -> (Trajectory, Real) {
         let max_points = max_points.max(2);
-        let mut dt = dt;
-        if (self.duration / dt).ceil() as usize + 1 > max_points {
+        let (mut dt, mut n) = match &self.kind {
+            Kind::Jerk(jerk) => (jerk.dt(), jerk.periods()),
+            _ => (dt, grid_periods(self.duration, dt)),
+        };
+        if n + 1 > max_points {
             dt = self.duration / (max_points - 1) as Real;
+            n = max_points - 1;
         }
-        let steps = (self.duration / dt).floor() as usize;
-        let mut points: Vec<TrajectoryPoint> = (0..=steps).map(|k| self.sample(k as Real * dt)).collect();
-        // The final instant gets its own sample unless the grid already lands on it.
-        if points.len() < 2 || points.last().is_some_and(|p| p.time_from_start < self.duration - 1e-6 * dt) {
-            points.push(self.sample(self.duration));
-        }
+        let n = n.max(1);
+        let clock = n as Real * dt;
+        let r = if clock > 0.0 { (self.duration / clock).min(1.0) } else { 1.0 };
+        let mut points: Vec<TrajectoryPoint> = (0..=n)
+            .map(|k| {
+                let t = k as Real * dt;
+                let mut p = self.sample(t * r);
+                p.time_from_start = t;
+                p.velocities.iter_mut().for_each(|v| *v *= r);
+                p.accelerations.iter_mut().for_each(|a| *a *= r * r);
+                p
+            })
+            .collect();
         if let Some(last) = points.last_mut() {
-            last.time_from_start = self.duration;
             last.positions.clone_from(&self.end);
             last.velocities.iter_mut().for_each(|v| *v = 0.0);
             last.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
-        let trajectory = Trajectory { joint_names, points, duration: self.duration, min_clearance: Real::INFINITY };
+        let trajectory = Trajectory { joint_names, points, duration: clock, min_clearance: Real::INFINITY };
         (trajectory, dt)
     }
+}
+
+/// Whole periods of `dt` covering `t` (s); a round-off below a whole number counts as it.
+pub(crate) fn grid_periods(t: Real, dt: Real) -> usize {
+    let x = t / dt;
+    let n = x.round();
+    if (x - n).abs() <= 1e-9 * n.max(1.0) { n as usize } else { x.ceil() as usize }
 }
 
 #[cfg(test)]
@@ -317,6 +381,8 @@ mod tests {
         assert_eq!(first.positions, path[0]);
         assert_eq!(last.positions, path[2]);
         assert!(first.velocities.iter().chain(&last.velocities).all(|v| *v == 0.0));
-        assert_eq!(last.time_from_start, t.duration());
+        assert_eq!(last.time_from_start, traj.duration);
+        assert!(traj.duration >= t.duration() && traj.duration < t.duration() + 0.01);
+        assert!(traj.points.iter().enumerate().all(|(k, p)| p.time_from_start == k as Real * 0.01));
     }
 }

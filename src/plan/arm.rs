@@ -120,5 +120,6 @@ pub fn plan_arm_mode(
         tool_path: Some(delivered.tool_path),
         warnings,
         obstacles: valid.obstacles.clone(),
+        jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
     })
 }

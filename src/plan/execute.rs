@@ -126,6 +126,7 @@ fn plan_point_mode(
         tool_path: None,
         warnings: Vec::new(),
         obstacles: valid.obstacles.clone(),
+        jerk_limit: None,
     };
     attach_motion(request, valid, &mut result)?;
     result.elapsed_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -4,6 +4,7 @@
 pub mod arm;
 pub mod error;
 pub mod execute;
+pub mod limits;
 pub mod motion_step;
 pub mod request;
 pub mod result;
@@ -11,5 +12,6 @@ pub mod validate;
 
 pub use error::PlanError;
 pub use execute::execute;
+pub use limits::JointRateLimits;
 pub use request::{Bounds, Endpoint, Mode, PlanRequest};
 pub use result::{PathReport, PlanResult, Warning};

@@ -19,6 +19,8 @@ pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut Plan
             result.path.joints = Some(motion.joints);
             result.trajectory = Some(motion.delivered.trajectory);
             result.tool_path = Some(motion.delivered.tool_path);
+            let scaling = request.acceleration_scaling;
+            result.jerk_limit = valid.arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * scaling).collect());
         }
         Err(warning) => result.warnings.push(warning),
     }

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::JointRateLimits;
 use crate::geometry::Sphere;
 use crate::kinematics::ArmSpec;
 use crate::math::Real;
@@ -110,6 +111,10 @@ pub struct PlanRequest {
     /// Refine the optimiser's path towards the shortest collision-free path (default true).
     #[serde(default = "yes")]
     pub refine: bool,
+    /// Per-joint velocity, acceleration and jerk limits overriding the arm's; a jerk limit
+    /// makes the trajectory jerk-limited.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<JointRateLimits>,
 }
 
 fn default_population() -> usize {
@@ -152,6 +157,7 @@ impl Default for PlanRequest {
             acceleration_scaling: 1.0,
             dt: default_dt(),
             refine: true,
+            limits: None,
         }
     }
 }

@@ -71,4 +71,8 @@ pub struct PlanResult {
     /// that the result alone can be drawn (`/v1/jobs/{id}/plots/path.svg`).
     #[serde(default)]
     pub obstacles: Vec<Sphere>,
+    /// The jerk limit per joint the trajectory was timed under (rad/s³, after
+    /// `acceleration_scaling`), when it is jerk-limited.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk_limit: Option<Vec<Real>>,
 }

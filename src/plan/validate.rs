@@ -159,6 +159,10 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     check_budget(request)?;
     let arm = request.arm.clone().unwrap_or_default();
     arm.validate("arm")?;
+    let arm = match &request.limits {
+        Some(limits) => limits.apply(&arm)?,
+        None => arm,
+    };
     let mode = request.mode.or(scenario.map(|s| s.mode)).unwrap_or_default();
     let pick = |given: &Option<Endpoint>, preset: Option<&Endpoint>| given.clone().or_else(|| preset.cloned());
     let start = pick(&request.start, scenario.map(|s| &s.start))

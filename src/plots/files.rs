@@ -28,7 +28,8 @@ pub fn write_plan_plots(dir: &Path, result: &PlanResult, arm: Option<&ArmSpec>) 
         write(dir, "path.svg", &path_svg(result, &result.obstacles)?)?,
     ];
     if let Some(trajectory) = &result.trajectory {
-        let arm = limits_arm(arm, trajectory.joint_names.len());
+        let mut arm = limits_arm(arm, trajectory.joint_names.len());
+        arm.max_jerk.clone_from(&result.jerk_limit);
         written.push(write(dir, "joints.svg", &joints_svg(trajectory, &arm)?)?);
     }
     Ok(written)

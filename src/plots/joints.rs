@@ -1,5 +1,7 @@
 //! Joint position, velocity and acceleration against time (the paper's Figs. 10-12): three
-//! stacked panels, one line per joint, the arm's limits as dashed lines.
+//! stacked panels, one line per joint, the arm's limits as dashed lines. A jerk-limited
+//! trajectory (the arm has `max_jerk`) gets a fourth panel: the sample-to-sample jerk
+//! `(a_{k+1} − a_k)/Δt`.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -22,6 +24,7 @@ enum Quantity {
     Position,
     Velocity,
     Acceleration,
+    Jerk,
 }
 
 impl Quantity {
@@ -31,15 +34,24 @@ impl Quantity {
             Quantity::Position => "position (rad)",
             Quantity::Velocity => "velocity (rad/s)",
             Quantity::Acceleration => "acceleration (rad/s²)",
+            Quantity::Jerk => "jerk (rad/s³)",
         }
     }
 
-    /// The value of joint `j` at a sample.
-    fn value(self, p: &crate::motion::TrajectoryPoint, j: usize) -> f64 {
+    /// The value of joint `j` at sample `i` (the jerk: the forward difference to sample `i + 1`,
+    /// NaN at the last sample).
+    fn value(self, points: &[crate::motion::TrajectoryPoint], i: usize, j: usize) -> f64 {
+        let Some(p) = points.get(i) else { return f64::NAN };
         let v = match self {
             Quantity::Position => &p.positions,
             Quantity::Velocity => &p.velocities,
             Quantity::Acceleration => &p.accelerations,
+            Quantity::Jerk => {
+                let Some(next) = points.get(i + 1) else { return f64::NAN };
+                let (a0, a1) = (p.accelerations.get(j), next.accelerations.get(j));
+                let dt = next.time_from_start - p.time_from_start;
+                return a0.zip(a1).map_or(f64::NAN, |(a0, a1)| (a1 - a0) / dt);
+            }
         };
         v.get(j).copied().unwrap_or(f64::NAN)
     }
@@ -50,6 +62,7 @@ impl Quantity {
             Quantity::Position => arm.joint_limits.get(j).map(|l| (l.min, l.max)),
             Quantity::Velocity => arm.max_velocity.get(j).map(|&v| (-v, v)),
             Quantity::Acceleration => arm.max_acceleration.get(j).map(|&a| (-a, a)),
+            Quantity::Jerk => arm.max_jerk.as_ref().and_then(|m| m.get(j)).map(|&a| (-a, a)),
         }
     }
 }
@@ -66,6 +79,7 @@ pub fn limits_arm(arm: Option<&ArmSpec>, dof: usize) -> ArmSpec {
         joint_limits: vec![JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof],
         max_velocity: vec![f64::INFINITY; dof],
         max_acceleration: vec![f64::INFINITY; dof],
+        max_jerk: arm.max_jerk.as_ref().map(|_| vec![f64::INFINITY; dof]),
         ..arm
     }
 }
@@ -87,9 +101,12 @@ pub fn joints_svg(trajectory: &Trajectory, arm: &ArmSpec) -> Result<String, Plot
         root.fill(&WHITE)?;
         let body = root.titled(&title, style::bold(CAPTION))?;
         let (legend, plots) = body.split_vertically(LEGEND_H);
-        let quantities = [Quantity::Position, Quantity::Velocity, Quantity::Acceleration];
+        let mut quantities = vec![Quantity::Position, Quantity::Velocity, Quantity::Acceleration];
+        if arm.max_jerk.is_some() {
+            quantities.push(Quantity::Jerk);
+        }
         let mut shared = true;
-        for (panel, q) in plots.split_evenly((3, 1)).iter().zip(quantities) {
+        for (panel, q) in plots.split_evenly((quantities.len(), 1)).iter().zip(quantities) {
             shared &= draw_panel(panel, q, trajectory, arm)?;
         }
         let mut entries: Vec<(Swatch, String)> = trajectory
@@ -119,13 +136,14 @@ where
 {
     let n = trajectory.joint_names.len();
     let kept = style::kept_indices(trajectory.points.len(), MAX_POINTS);
-    let samples: Vec<&crate::motion::TrajectoryPoint> = kept.iter().filter_map(|&i| trajectory.points.get(i)).collect();
+    let all = &trajectory.points;
+    let samples: Vec<usize> = kept.into_iter().filter(|&i| i < all.len()).collect();
     let limits: Vec<Option<(f64, f64)>> =
         (0..n).map(|j| q.limits(arm, j).filter(|(lo, hi)| lo.is_finite() && hi.is_finite())).collect();
-    let values = samples.iter().flat_map(|p| (0..n).map(move |j| q.value(p, j)));
+    let values = samples.iter().flat_map(|&i| (0..n).map(move |j| q.value(all, i, j))).filter(|v| v.is_finite());
     let bounds = limits.iter().flatten().flat_map(|&(lo, hi)| [lo, hi]);
     let (y0, y1) = style::padded_range(values.chain(bounds), 0.06).unwrap_or((-1.0, 1.0));
-    let t_end = samples.last().map_or(1.0, |p| p.time_from_start).max(1e-6);
+    let t_end = samples.last().map_or(1.0, |&i| all[i].time_from_start).max(1e-6);
     let mut chart = ChartBuilder::on(panel)
         .margin(14)
         .x_label_area_size(50)
@@ -152,7 +170,7 @@ where
     }
     for j in 0..n {
         let color = style::color(j);
-        let pts = samples.iter().map(|p| (p.time_from_start, q.value(p, j))).filter(|p| p.1.is_finite());
+        let pts = samples.iter().map(|&i| (all[i].time_from_start, q.value(all, i, j))).filter(|p| p.1.is_finite());
         chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?;
     }
     Ok(shared)
