@@ -30,3 +30,7 @@ pub const MAX_TRAJECTORY_POINTS: usize = 100_000;
 pub const MAX_COORDINATE_MM: f64 = 100_000.0;
 /// Most IK solutions returned when every `±2π` variant is asked for.
 pub const MAX_IK_SOLUTIONS: usize = 512;
+/// Smallest scaled joint velocity limit (`max_velocity` × `velocity_scaling`, rad/s).
+pub const MIN_JOINT_VELOCITY: f64 = 1e-6;
+/// Smallest scaled joint acceleration limit (`max_acceleration` × `acceleration_scaling`, rad/s²).
+pub const MIN_JOINT_ACCELERATION: f64 = 1e-6;

@@ -16,11 +16,20 @@ fn protected(path: &str) -> bool {
     path == "/v1" || path.starts_with("/v1/")
 }
 
-/// True when the `Authorization` header carries exactly `Bearer <expected>`.
+/// True when the `Authorization` header carries `Bearer <expected>`; the scheme is
+/// case-insensitive (RFC 9110 §11.1), the token is compared exactly, in constant time.
 pub fn token_matches(header_value: Option<&[u8]>, expected: &str) -> bool {
-    let Some(given) = header_value.and_then(|v| v.strip_prefix(b"Bearer ")) else {
+    let Some(value) = header_value else {
         return false;
     };
+    let Some(space) = value.iter().position(|&b| b == b' ') else {
+        return false;
+    };
+    let (scheme, rest) = value.split_at(space);
+    if !scheme.eq_ignore_ascii_case(b"bearer") {
+        return false;
+    }
+    let given = rest.trim_ascii_start();
     bool::from(given.ct_eq(expected.as_bytes()))
 }
 
@@ -30,8 +39,13 @@ pub async fn require_token(State(state): State<AppState>, request: Request, next
     if let Some(expected) = state.config.api_token.as_deref()
         && protected(request.uri().path())
     {
-        let given = request.headers().get(header::AUTHORIZATION).map(|v| v.as_bytes());
-        if !token_matches(given, expected) {
+        let mut given = request.headers().get_all(header::AUTHORIZATION).iter();
+        let (first, second) = (given.next(), given.next());
+        if second.is_some() {
+            let detail = ErrorDetail::new(ErrorCode::Unauthorized, "send one `Authorization` header, not several");
+            return ApiError::new(detail).into_response();
+        }
+        if !token_matches(first.map(axum::http::HeaderValue::as_bytes), expected) {
             let detail =
                 ErrorDetail::new(ErrorCode::Unauthorized, "a valid `Authorization: Bearer <token>` is required");
             return ApiError::new(detail).into_response();
@@ -45,10 +59,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn only_the_exact_bearer_token_passes() {
+    fn only_the_exact_bearer_token_passes_and_the_scheme_ignores_case() {
         assert!(token_matches(Some(b"Bearer s3cret"), "s3cret"));
+        assert!(token_matches(Some(b"bearer s3cret"), "s3cret"));
+        assert!(token_matches(Some(b"BEARER  s3cret"), "s3cret"));
         assert!(!token_matches(Some(b"Bearer s3cre"), "s3cret"));
-        assert!(!token_matches(Some(b"bearer s3cret"), "s3cret"));
+        assert!(!token_matches(Some(b"Bearer S3cret"), "s3cret"));
+        assert!(!token_matches(Some(b"Basic s3cret"), "s3cret"));
+        assert!(!token_matches(Some(b"Bearers3cret"), "s3cret"));
         assert!(!token_matches(Some(b"s3cret"), "s3cret"));
         assert!(!token_matches(None, "s3cret"));
         assert!(protected("/v1/plan") && !protected("/healthz") && !protected("/v10"));

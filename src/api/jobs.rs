@@ -11,7 +11,7 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
-use futures_util::{Stream, StreamExt};
+use futures_util::Stream;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 use uuid::Uuid;
@@ -191,7 +191,9 @@ fn job_events(rx: tokio::sync::watch::Receiver<Arc<JobView>>) -> impl Stream<Ite
 pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let id = job_id(&raw)?;
     let rx = state.store().subscribe(id).ok_or_else(|| unknown(id))?;
-    let stream = job_events(rx).take_until(state.shutdown_signal());
+    // Streams end with the job's final event, shutdown included: the drain finishes or cancels
+    // every job, and the server waits for the answers in flight.
+    let stream = job_events(rx);
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()).into_response())
 }
 

@@ -27,6 +27,7 @@ pub struct Metrics {
     plan_buckets: [AtomicU64; PLAN_SECONDS_BUCKETS.len()],
     plan_count: AtomicU64,
     plan_sum_micros: AtomicU64,
+    connections_refused: AtomicU64,
 }
 
 impl Metrics {
@@ -45,6 +46,16 @@ impl Metrics {
         // Truncation to whole microseconds is intended.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         self.plan_sum_micros.fetch_add((seconds.max(0.0) * 1e6) as u64, Ordering::Relaxed);
+    }
+
+    /// Counts one connection closed at once because the connection cap was reached.
+    pub fn count_connection_refused(&self) {
+        self.connections_refused.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Connections refused so far (connection cap reached).
+    pub fn connections_refused(&self) -> u64 {
+        self.connections_refused.load(Ordering::Relaxed)
     }
 
     /// Requests answered so far with `status` on `route`, all methods.
@@ -77,6 +88,12 @@ impl Metrics {
         let _ = writeln!(out, "eyrie_plan_duration_seconds_bucket{{le=\"+Inf\"}} {total}");
         let sum = self.plan_sum_micros.load(Ordering::Relaxed) as f64 / 1e6;
         let _ = writeln!(out, "eyrie_plan_duration_seconds_sum {sum}\neyrie_plan_duration_seconds_count {total}");
+        let refused = self.connections_refused.load(Ordering::Relaxed);
+        out.push_str(
+            "# HELP eyrie_connections_refused_total Connections closed at once: the connection cap was reached.\n",
+        );
+        let _ =
+            writeln!(out, "# TYPE eyrie_connections_refused_total counter\neyrie_connections_refused_total {refused}");
         out.push_str("# HELP eyrie_jobs Jobs in the store, by state.\n# TYPE eyrie_jobs gauge\n");
         let counts = state.store().counts();
         for status in JobStatus::ALL {

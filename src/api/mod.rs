@@ -15,6 +15,7 @@ pub mod openapi;
 pub mod plan;
 pub mod plots;
 pub mod scenarios;
+pub mod server;
 pub mod state;
 
 use axum::Router;

@@ -23,12 +23,14 @@ use super::metrics::Metrics;
 use crate::jobs::ErrorDetail;
 use crate::limits::MAX_BATCH;
 use crate::plan::execute::execute;
+use crate::plan::validate::validate;
 use crate::plan::{PlanError, PlanRequest, PlanResult};
 use crate::planning::RunControl;
 
 /// How long past its deadline a plan's answer is awaited before the handler gives up with
-/// `TIMED_OUT` (the planner checks its deadline once per iteration).
-pub const DEADLINE_GRACE: Duration = Duration::from_secs(1);
+/// `TIMED_OUT`; the work is cancelled then (queued: never started; running: stopped at its next
+/// iteration).
+pub const DEADLINE_GRACE: Duration = Duration::from_millis(5);
 
 /// Raises a cancellation flag when dropped: a client that goes away cancels its work.
 pub struct CancelOnDrop(pub Arc<AtomicBool>);
@@ -103,6 +105,8 @@ pub async fn plan(
     ApiJson(request): ApiJson<PlanRequest>,
 ) -> Result<Json<PlanResult>, ApiError> {
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
+    // Validate before queueing: a request that can never succeed is never told to retry.
+    validate(&request)?;
     plan_on_pool(&state, request, deadline_ms).await.map(Json)
 }
 
@@ -152,12 +156,16 @@ async fn batch_item(state: &AppState, index: usize, value: serde_json::Value) ->
         e.detail.field = Some(format!("requests[{index}].deadline_ms"));
         e
     })?;
-    plan_on_pool(state, request, deadline_ms).await.map_err(|mut e| {
-        if let Some(field) = e.detail.field.take() {
-            e.detail.field = Some(format!("requests[{index}].{field}"));
-        }
-        e
-    })
+    validate(&request).map_err(|e| prefixed(ApiError::from(e), index))?;
+    plan_on_pool(state, request, deadline_ms).await.map_err(|e| prefixed(e, index))
+}
+
+/// `e` with its field under `requests[index]`.
+fn prefixed(mut e: ApiError, index: usize) -> ApiError {
+    if let Some(field) = e.detail.field.take() {
+        e.detail.field = Some(format!("requests[{index}].{field}"));
+    }
+    e
 }
 
 /// Plans up to 32 requests concurrently on the pool; each item gets its own result or error.

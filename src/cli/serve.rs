@@ -9,11 +9,17 @@ use std::time::Duration;
 use clap::ValueEnum;
 use tracing_subscriber::EnvFilter;
 
+use crate::api::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
 use crate::api::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
     DEFAULT_QUEUE,
 };
 use crate::api::{AppState, ServiceConfig, app, openapi};
+
+/// Exit code when work was cancelled because the grace period ran out.
+pub const EXIT_CANCELLED: u8 = 3;
+/// Exit code when a second signal stopped the process during the drain.
+pub const EXIT_FORCED: u8 = 4;
 
 /// Log line format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -64,16 +70,41 @@ pub struct ServeArgs {
     /// Time running work gets to finish after SIGTERM/SIGINT before it is cancelled (s).
     #[arg(long, env = "EYRIE_SHUTDOWN_GRACE_SECS", default_value_t = 30)]
     pub shutdown_grace_secs: u64,
+    /// Time a client has to send a request's headers, from the connection's start or the end of
+    /// the previous answer; also how long an idle keep-alive connection is kept (s).
+    #[arg(long, env = "EYRIE_HEADER_TIMEOUT_SECS", default_value_t = DEFAULT_HEADER_TIMEOUT_SECS)]
+    pub header_timeout_secs: u64,
+    /// Most concurrent connections; a connection beyond that is closed at once.
+    #[arg(long, env = "EYRIE_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS)]
+    pub max_connections: usize,
     /// Print the OpenAPI document and exit.
     #[arg(long, hide = true)]
     pub print_openapi: bool,
 }
 
 impl ServeArgs {
-    /// The service configuration these flags describe.
-    pub fn config(&self) -> ServiceConfig {
+    /// The service configuration these flags describe; a zero limit, or a default deadline above
+    /// the maximum, is refused (the message names the flag).
+    pub fn config(&self) -> Result<ServiceConfig, String> {
+        let positive = [
+            ("--queue", self.queue as u64),
+            ("--job-ttl-secs", self.job_ttl_secs),
+            ("--max-jobs", self.max_jobs as u64),
+            ("--max-body-bytes", self.max_body_bytes as u64),
+            ("--default-deadline-ms", self.default_deadline_ms),
+            ("--max-deadline-ms", self.max_deadline_ms),
+        ];
+        if let Some((flag, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(format!("{flag} must be at least 1"));
+        }
+        if self.default_deadline_ms > self.max_deadline_ms {
+            return Err(format!(
+                "--default-deadline-ms ({}) must not exceed --max-deadline-ms ({})",
+                self.default_deadline_ms, self.max_deadline_ms
+            ));
+        }
         let defaults = ServiceConfig::default();
-        ServiceConfig {
+        Ok(ServiceConfig {
             workers: self.workers.map_or(defaults.workers, usize::from),
             queue: self.queue,
             job_ttl: Duration::from_secs(self.job_ttl_secs),
@@ -83,7 +114,21 @@ impl ServeArgs {
             max_deadline_ms: self.max_deadline_ms,
             api_token: self.api_token.clone().filter(|t| !t.is_empty()),
             cors_origins: self.cors_origins.iter().map(|o| o.trim().to_owned()).filter(|o| !o.is_empty()).collect(),
+        })
+    }
+
+    /// The connection limits these flags describe; zero is refused.
+    pub fn connection_limits(&self) -> Result<ConnectionLimits, String> {
+        if self.header_timeout_secs == 0 {
+            return Err("--header-timeout-secs must be at least 1".to_owned());
         }
+        if self.max_connections == 0 {
+            return Err("--max-connections must be at least 1".to_owned());
+        }
+        Ok(ConnectionLimits {
+            header_timeout: Duration::from_secs(self.header_timeout_secs),
+            max_connections: self.max_connections,
+        })
     }
 }
 
@@ -97,24 +142,40 @@ fn init_tracing(format: LogFormat) {
     };
 }
 
-async fn stop_signal() {
-    let interrupt = async {
-        if tokio::signal::ctrl_c().await.is_err() {
-            std::future::pending::<()>().await;
-        }
-    };
+/// SIGINT and SIGTERM, registered once so that a second signal is never missed.
+struct Signals {
     #[cfg(unix)]
-    let terminate = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut s) => drop(s.recv().await),
-            Err(_) => std::future::pending::<()>().await,
+    terminate: Option<tokio::signal::unix::Signal>,
+}
+
+impl Signals {
+    fn new() -> Self {
+        Self {
+            #[cfg(unix)]
+            terminate: tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).ok(),
         }
-    };
-    #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
-    tokio::select! {
-        () = interrupt => tracing::info!("SIGINT received"),
-        () = terminate => tracing::info!("SIGTERM received"),
+    }
+
+    /// Resolves at the next SIGINT or SIGTERM.
+    async fn next(&mut self) {
+        let interrupt = async {
+            if tokio::signal::ctrl_c().await.is_err() {
+                std::future::pending::<()>().await;
+            }
+        };
+        #[cfg(unix)]
+        let terminate = async {
+            match self.terminate.as_mut() {
+                Some(s) => drop(s.recv().await),
+                None => std::future::pending::<()>().await,
+            }
+        };
+        #[cfg(not(unix))]
+        let terminate = std::future::pending::<()>();
+        tokio::select! {
+            () = interrupt => tracing::info!("SIGINT received"),
+            () = terminate => tracing::info!("SIGTERM received"),
+        }
     }
 }
 
@@ -133,12 +194,28 @@ async fn drain(state: &AppState, grace: Duration) -> bool {
     drained.await.unwrap_or(false)
 }
 
-async fn serve(args: ServeArgs) -> Result<(), String> {
-    let config = args.config();
+/// How `serve` ended.
+enum Stopped {
+    /// Every piece of work finished within the grace period.
+    Clean,
+    /// Work was cancelled when the grace period ran out.
+    Cancelled,
+    /// A second signal stopped the process at once.
+    Forced,
+}
+
+/// Time connections get to finish their answers after the pool drained.
+const CLOSE_GRACE: Duration = Duration::from_secs(5);
+
+async fn serve(args: ServeArgs) -> Result<Stopped, String> {
+    let config = args.config()?;
+    let limits = args.connection_limits()?;
+    let mut signals = Signals::new();
     let listener =
         tokio::net::TcpListener::bind(args.bind).await.map_err(|e| format!("cannot bind {}: {e}", args.bind))?;
     let local = listener.local_addr().map_err(|e| e.to_string())?;
-    tracing::info!(addr = %local, workers = config.workers, queue = config.queue, auth = config.api_token.is_some(), "listening");
+    tracing::info!(addr = %local, workers = config.workers, queue = config.queue, auth = config.api_token.is_some(),
+        max_connections = limits.max_connections, header_timeout_s = limits.header_timeout.as_secs(), "listening");
     let state = AppState::new(config);
     let evict_every = (state.config.job_ttl / 10).clamp(Duration::from_secs(1), Duration::from_secs(60));
     let store = state.store().clone();
@@ -149,31 +226,26 @@ async fn serve(args: ServeArgs) -> Result<(), String> {
             store.evict_expired();
         }
     });
-    let on_signal = state.clone();
-    let server = axum::serve(listener, app(state.clone())).with_graceful_shutdown(async move {
-        stop_signal().await;
-        tracing::info!("shutting down: no new connections or work");
-        on_signal.begin_shutdown();
-    });
-    let mut server = tokio::spawn(server.into_future());
-    let finished = tokio::select! {
-        done = &mut server => Some(done),
-        () = state.shutdown_signal() => None,
+    let server = server::spawn(listener, app(state.clone()), limits, state.metrics.clone());
+    signals.next().await;
+    // Draining: the listener stays open so `/readyz` answers 503, the pool takes no new work,
+    // running work gets the grace period, and event streams end with their final event.
+    tracing::info!("shutting down: no new work; draining");
+    state.begin_shutdown();
+    let stopped = tokio::select! {
+        clean = drain(&state, Duration::from_secs(args.shutdown_grace_secs)) => {
+            if clean { Stopped::Clean } else { Stopped::Cancelled }
+        }
+        () = signals.next() => return Ok(Stopped::Forced),
     };
-    if !state.shutting_down() {
-        // The server stopped on its own (an accept error): report it.
-        return match finished {
-            Some(Ok(Ok(()))) | None => Ok(()),
-            Some(Ok(Err(e))) => Err(e.to_string()),
-            Some(Err(e)) => Err(e.to_string()),
-        };
+    tokio::select! {
+        closed = server.close(CLOSE_GRACE) => if !closed {
+            tracing::warn!("connections still open after the drain; closing them");
+        },
+        () = signals.next() => return Ok(Stopped::Forced),
     }
-    let clean = drain(&state, Duration::from_secs(args.shutdown_grace_secs)).await;
-    if finished.is_none() && tokio::time::timeout(Duration::from_secs(5), server).await.is_err() {
-        tracing::warn!("connections still open after the drain; closing them");
-    }
-    tracing::info!(clean, "stopped");
-    Ok(())
+    tracing::info!(clean = matches!(stopped, Stopped::Clean), "stopped");
+    Ok(stopped)
 }
 
 /// Runs `eyrie serve`.
@@ -188,8 +260,19 @@ pub fn run(args: ServeArgs) -> ExitCode {
         Ok(rt) => rt,
         Err(e) => return super::fail(&format!("cannot start the async runtime: {e}")),
     };
-    match runtime.block_on(serve(args)) {
-        Ok(()) => ExitCode::SUCCESS,
+    let outcome = runtime.block_on(serve(args));
+    // Worker threads still busy (a forced stop) are not waited for.
+    runtime.shutdown_background();
+    match outcome {
+        Ok(Stopped::Clean) => ExitCode::SUCCESS,
+        Ok(Stopped::Cancelled) => {
+            eprintln!("eyrie: work was cancelled at shutdown (grace period over)");
+            ExitCode::from(EXIT_CANCELLED)
+        }
+        Ok(Stopped::Forced) => {
+            eprintln!("eyrie: second signal; stopped at once");
+            ExitCode::from(EXIT_FORCED)
+        }
         Err(e) => super::fail(&e),
     }
 }

@@ -201,6 +201,11 @@ pub fn time_path(
         t0 += piece.duration();
         pieces.push(piece);
     }
+    if !t0.is_finite() {
+        // Limits so small that the duration overflows: no sampling could hold it.
+        let (velocity, acceleration) = (vmax.first().copied().unwrap_or(0.0), amax.first().copied().unwrap_or(0.0));
+        return Err(TimingError::BadLimit { joint: 0, velocity, acceleration });
+    }
     Ok(TimedPath { kind: Kind::Polyline(pieces), end, duration: t0 })
 }
 
@@ -269,7 +274,8 @@ impl TimedPath {
     pub fn sampled(&self, joint_names: Vec<String>, dt: Real, max_points: usize) -> (Trajectory, Real) {
         let max_points = max_points.max(2);
         let mut dt = dt;
-        if (self.duration / dt).ceil() as usize + 1 > max_points {
+        // Compared as floats: a huge duration must not overflow the sample count.
+        if !((self.duration / dt).ceil() + 1.0 <= max_points as Real) {
             dt = self.duration / (max_points - 1) as Real;
         }
         let steps = (self.duration / dt).floor() as usize;

@@ -73,6 +73,7 @@ pub fn plan_arm_mode(
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(&arm, q));
     let start = resolve_joints(&arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(&arm, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(&arm, &start)))?;
+    super::size::check_samples(request, &arm, &start, &goal)?;
     let settings = ArmSettings {
         algorithm: request.algorithm,
         population: request.population,

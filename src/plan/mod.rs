@@ -7,6 +7,7 @@ pub mod execute;
 pub mod motion_step;
 pub mod request;
 pub mod result;
+pub mod size;
 pub mod validate;
 
 pub use error::PlanError;

@@ -182,8 +182,12 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     if !request.dt.is_finite() || !(MIN_DT..=MAX_DT).contains(&request.dt) {
         return Err(PlanError::invalid("dt", format!("must be between {MIN_DT} and {MAX_DT} s, got {}", request.dt)));
     }
+    super::size::check_limits(request, &arm)?;
     let start_point = check_endpoint("start", &start, &arm)?;
     let goal_point = check_endpoint("goal", &goal, &arm)?;
+    if let (Some(s), Some(g)) = (&start.joints, &goal.joints) {
+        super::size::check_samples(request, &arm, s, g)?;
+    }
     if let Some((sphere, distance)) = sphere_containing(&start_point, &obstacles, clearance) {
         return Err(PlanError::StartInCollision { sphere, link: None, distance });
     }
