@@ -11,7 +11,7 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
-use futures_util::{Stream, StreamExt};
+use futures_util::Stream;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 use uuid::Uuid;
@@ -224,7 +224,9 @@ fn job_events(updates: crate::jobs::JobUpdates) -> impl Stream<Item = Result<Eve
 pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let id = job_id(&raw)?;
     let updates = state.backend.updates(id).await?.ok_or_else(|| unknown(id))?;
-    let stream = job_events(updates).take_until(state.shutdown_signal());
+    // Streams end with the job's final event, shutdown included: the drain finishes or cancels
+    // every job, and the server waits for the answers in flight.
+    let stream = job_events(updates);
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()).into_response())
 }
 

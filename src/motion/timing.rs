@@ -234,6 +234,11 @@ pub fn time_path(
         t0 += piece.duration();
         pieces.push(piece);
     }
+    if !t0.is_finite() {
+        // Limits so small that the duration overflows: no sampling could hold it.
+        let (velocity, acceleration) = (vmax.first().copied().unwrap_or(0.0), amax.first().copied().unwrap_or(0.0));
+        return Err(TimingError::BadLimit { joint: 0, velocity, acceleration });
+    }
     Ok(TimedPath { kind: Kind::Polyline(pieces), end, duration: t0 })
 }
 
@@ -319,7 +324,8 @@ impl TimedPath {
             Kind::Jerk(jerk) => (jerk.dt(), jerk.periods()),
             _ => (dt, grid_periods(self.duration, dt)),
         };
-        if n + 1 > max_points {
+        // Saturating: a huge duration must not overflow the sample count.
+        if n.saturating_add(1) > max_points {
             dt = self.duration / (max_points - 1) as Real;
             n = max_points - 1;
         }

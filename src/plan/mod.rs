@@ -8,6 +8,7 @@ pub mod limits;
 pub mod motion_step;
 pub mod request;
 pub mod result;
+pub mod size;
 pub mod spec;
 pub mod validate;
 
