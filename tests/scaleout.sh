@@ -96,8 +96,8 @@ other() { # other NAME...: a live replica not among the names
 }
 
 # A plan that runs a few seconds on one worker, and one that runs far longer.
-MEDIUM='{"scenario": "paper/four", "algorithm": "igeo", "seed": 11, "population": 50, "iterations": 3000}'
-LONG='{"scenario": "paper/four", "algorithm": "igeo", "seed": 12, "population": 100, "iterations": 50000}'
+MEDIUM='{"scenario": "paper/four", "algorithm": "igeo", "seed": 11, "population": 100, "iterations": 10000, "waypoints": 8}'
+LONG='{"scenario": "paper/four", "algorithm": "igeo", "seed": 12, "population": 100, "iterations": 50000, "waypoints": 30}'
 
 REDIS_PORT=$(free_port)
 start_redis || { echo "scaleout: redis-server did not start" >&2; exit 2; }
@@ -108,9 +108,9 @@ ok "redis and three replicas ready"
 # --- every replica answers for every job; one shared list
 id=$(submit r1 '{"scenario": "paper/one", "iterations": 20, "seed": 3}')
 wait_status r2 "$id" '.status == "succeeded"' 30
-check "a job made on r1 is seen on r2 and r3 with its result" \
-    "$(job r2 "$id" | jq '.status == "succeeded" and (.result.path.length > 0)') $(job r3 "$id" | jq '.result.path.length > 0')" \
-    "$(job r2 "$id" | head -c 300)"
+seen=$(jq -n --argjson a "$(job r2 "$id")" --argjson b "$(job r3 "$id")" \
+    '$a.status == "succeeded" and $a.result.path.length > 0 and $a == $b')
+check "a job made on r1 is seen on r2 and r3 with its result" "$seen" "$(job r2 "$id" | head -c 300)"
 [[ "$(job r2 "$id" | jq -r '.attempt >= 1 and (.replica | length > 0)')" == "true" ]] && ok "a job shows replica and attempt" || fail "a job shows replica and attempt" "$(job r2 "$id" | jq -c '{replica, attempt}')"
 lists=$(for n in r1 r2 r3; do get "$n" '/v1/jobs?limit=100' | jq -c '[.total, [.items[].id]]'; done | sort -u | wc -l)
 check "GET /v1/jobs is the same list on every replica" "$([[ $lists == 1 ]] && echo true)" "$lists different lists"
@@ -134,12 +134,14 @@ else
     fail "kill -9: takeover" "$(job "$survivor" "$id" | jq -c '{status, replica, attempt}')"
 fi
 wait_status "$survivor" "$id" '.status != "running" and .status != "queued"' 90
-first=$(job "$survivor" "$id")
-check "the taken-over job ends once: succeeded, attempt 2" "$(jq '.status == "succeeded" and .attempt == 2' <<<"$first")" "$(jq -c '{status, attempt, error}' <<<"$first")"
+job "$survivor" "$id" >"$WORK/first.json"
+check "the taken-over job ends once: succeeded, attempt 2" "$(jq '.status == "succeeded" and .attempt == 2' "$WORK/first.json")" \
+    "$(jq -c '{status, attempt, error}' "$WORK/first.json")"
 replay=$(submit "$survivor" "$MEDIUM")
 wait_status "$survivor" "$replay" '.status == "succeeded"' 90
-same=$(jq -n --argjson a "$first" --argjson b "$(job "$survivor" "$replay")" \
-    '($a.result | del(.elapsed_ms)) == ($b.result | del(.elapsed_ms)) and ($a.result.fitness != null)')
+job "$survivor" "$replay" >"$WORK/replay.json"
+same=$(jq -n --slurpfile a "$WORK/first.json" --slurpfile b "$WORK/replay.json" \
+    '($a[0].result | del(.elapsed_ms)) == ($b[0].result | del(.elapsed_ms)) and ($a[0].result.fitness != null)')
 check "its result equals the same request replayed (bit for bit, but elapsed_ms)" "$same"
 start_replica r4
 wait_ready r4 30 || fail "r4 ready" "$(tail -5 "$WORK/r4.log")"
@@ -156,12 +158,13 @@ else
     fail "SIGSTOP: takeover" "$(job "$watcher" "$id" | jq -c '{status, replica, attempt}')"
 fi
 wait_status "$watcher" "$id" '.status == "succeeded"' 90
-before=$(job "$watcher" "$id")
+job "$watcher" "$id" >"$WORK/before.json"
 kill -CONT "${PIDS[$frozen]}"
 sleep $(((LEASE_MS + 999) / 1000 + 1))
-after=$(job "$watcher" "$id")
+job "$watcher" "$id" >"$WORK/after.json"
 check "woken, the stale replica writes nothing (the job is unchanged)" \
-    "$(jq -n --argjson a "$before" --argjson b "$after" '$a == $b')" "$(jq -c '{status, replica, attempt}' <<<"$after")"
+    "$(jq -n --slurpfile a "$WORK/before.json" --slurpfile b "$WORK/after.json" '$a[0] == $b[0] and $a[0].status == "succeeded"')" \
+    "$(jq -c '{status, replica, attempt}' "$WORK/after.json")"
 lost=$(get "$frozen" /metrics | awk '/^eyrie_replica_leases_lost_total/ {print $2}')
 check "the stale replica counts a lost lease" "$([[ "${lost:-0}" -ge 1 ]] && echo true)" "leases_lost=$lost"
 
