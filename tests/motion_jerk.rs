@@ -15,6 +15,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
 use eyrie::motion::Trajectory;
+use eyrie::motion::scurve::SCurve;
 use eyrie::motion::timing::time_path_jerk;
 use eyrie::plan::{JointRateLimits, PlanError, PlanRequest, execute};
 use eyrie::planning::RunControl;
@@ -167,6 +168,12 @@ fn straight_moves_take_at_most_two_percent_longer_than_ruckig_phase_synchronised
             // Phase synchronisation on a straight line is the time-optimal straight motion: never
             // beaten (our unrounded optimum equals it), and matched within 2 %.
             assert!(timed.duration() >= phase * (1.0 - 1e-9), "case {k}: {} beats Ruckig {phase}", timed.duration());
+            // Before rounding to whole periods: the S-curve's own duration is Ruckig's.
+            let bound = |l: &[f64]| {
+                l.iter().zip(start.iter().zip(goal)).map(|(l, (s, g))| l / (g - s).abs()).fold(f64::INFINITY, f64::min)
+            };
+            let optimum = SCurve::rest_to_rest(1.0, bound(v), bound(a), bound(j)).duration();
+            assert!((optimum / phase - 1.0).abs() < 1e-6, "case {k}: S-curve {optimum} vs Ruckig Phase {phase}");
             assert!(ratio <= 1.02, "case {k}: {} vs Ruckig Phase {phase}", traj.duration);
             worst = worst.max(ratio);
         }

@@ -114,33 +114,24 @@ impl SCurve {
 mod tests {
     use super::*;
 
-    /// Integrates the jerk phases numerically (semi-implicit Euler, tiny step) as an
-    /// independent check of the closed forms.
-    fn integrate(c: &SCurve, steps: usize) -> Real {
-        let (total, mut s, mut v, mut a) = (c.duration(), 0.0, 0.0, 0.0);
-        let h = total / steps as Real;
-        let ends = [c.tj, c.tj + c.ta, c.accel_time()];
-        // The jerk is symmetric in time: j(t) = j(T − t).
-        let jerk_at = |t: Real| {
-            let t = t.min(total - t);
-            if t < ends[0] {
-                c.jerk
-            } else if t < ends[1] {
-                0.0
-            } else if t < ends[2] {
-                -c.jerk
-            } else {
-                0.0
+    /// Integrates the seven jerk phases `+J, 0, −J, 0, −J, 0, +J` step by step (constant jerk
+    /// per step), as an independent check of the closed forms; returns `(s, ṡ, s̈)` at the end
+    /// of every phase.
+    fn integrate(c: &SCurve, steps: usize) -> Vec<(Real, Real, Real)> {
+        let phases = [c.tj, c.ta, c.tj, c.tv, c.tj, c.ta, c.tj];
+        let jerks = [c.jerk, 0.0, -c.jerk, 0.0, -c.jerk, 0.0, c.jerk];
+        let (mut s, mut v, mut a) = (0.0, 0.0, 0.0);
+        let mut ends = Vec::new();
+        for (&len, &j) in phases.iter().zip(&jerks) {
+            let h = len / steps as Real;
+            for _ in 0..steps {
+                s += v * h + 0.5 * a * h * h + j * h * h * h / 6.0;
+                v += a * h + 0.5 * j * h * h;
+                a += j * h;
             }
-        };
-        for k in 0..steps {
-            let tm = (k as Real + 0.5) * h;
-            let j = jerk_at(tm);
-            s += v * h + 0.5 * a * h * h + j * h * h * h / 6.0;
-            v += a * h + 0.5 * j * h * h;
-            a += j * h;
+            ends.push((s, v, a));
         }
-        s
+        ends
     }
 
     #[test]
@@ -155,7 +146,14 @@ mod tests {
             assert!((s - d).abs() < 1e-12 && ds.abs() < 1e-12 && dds.abs() < 1e-12, "{d}: {s} {ds} {dds}");
             let (mid, _, _) = c.state(0.5 * c.duration());
             assert!((mid - 0.5 * d).abs() < 1e-9 * d, "{d}: middle {mid}");
-            assert!((integrate(&c, 200_000) / d - 1.0).abs() < 1e-6, "{d}: integrated");
+            let mut t = 0.0;
+            let phases = [c.tj, c.ta, c.tj, c.tv, c.tj, c.ta, c.tj];
+            for ((s, ds, dds), len) in integrate(&c, 1000).into_iter().zip(phases) {
+                t += len;
+                let (s2, ds2, dds2) = c.state(t);
+                let close = (s - s2).abs() < 1e-9 * d && (ds - ds2).abs() < 1e-9 * v && (dds - dds2).abs() < 1e-9 * a;
+                assert!(close, "{d} at {t}: integrated {s} {ds} {dds}, closed form {s2} {ds2} {dds2}");
+            }
         }
     }
 
@@ -164,8 +162,8 @@ mod tests {
         // D = 10, V = 2, A = 4, J = 20: t_j = 0.2, t_a = 0.3, T_a = 0.7, t_v = 5 − 0.7, T = 5.7 s.
         let c = SCurve::rest_to_rest(10.0, 2.0, 4.0, 20.0);
         assert!((c.duration() - 5.7).abs() < 1e-12, "{}", c.duration());
-        // Jerk only: D = 2 v_p √(v_p/J) = 4 t_j³ J → with J = 1, D = 4: t_j = 1, T = 4 s.
-        let c = SCurve::rest_to_rest(4.0, 100.0, 100.0, 1.0);
+        // Jerk only: v_p = J t_j², D = v_p · 2 t_j = 2 J t_j³ → with J = 1, D = 2: t_j = 1, T = 4 s.
+        let c = SCurve::rest_to_rest(2.0, 100.0, 100.0, 1.0);
         assert!((c.duration() - 4.0).abs() < 1e-12, "{}", c.duration());
     }
 }

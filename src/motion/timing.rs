@@ -336,6 +336,11 @@ impl TimedPath {
                 p
             })
             .collect();
+        // At rest at both ends: the acceleration of a profile without a jerk limit jumps at
+        // `t = 0`; the sample reports the state before the start, as the last one does after the end.
+        if let Some(first) = points.first_mut() {
+            first.accelerations.iter_mut().for_each(|a| *a = 0.0);
+        }
         if let Some(last) = points.last_mut() {
             last.positions.clone_from(&self.end);
             last.velocities.iter_mut().for_each(|v| *v = 0.0);
