@@ -28,6 +28,21 @@ use crate::planning::bench::{BenchProgress, BenchSpec, run_bench};
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
 pub async fn submit(State(state): State<AppState>, ApiJson(spec): ApiJson<BenchSpec>) -> Result<Response, ApiError> {
     spec.validate()?;
+    // Refuse at once what would fail in the job: a Table 2 bench runs paper (point) scenarios.
+    for (i, name) in spec.scenarios.iter().enumerate() {
+        match crate::scenarios::find(name) {
+            Some(s) if s.mode == crate::plan::Mode::Point => {}
+            Some(_) => {
+                return Err(ApiError::invalid(
+                    format!("scenarios[{i}]"),
+                    format!("`{name}` is an arm scenario; a benchmark runs paper scenarios"),
+                ));
+            }
+            None => {
+                return Err(ApiError::invalid(format!("scenarios[{i}]"), format!("unknown scenario `{name}`")));
+            }
+        }
+    }
     let work: JobWork = Box::new(move |ctx| {
         let per_run = spec.evaluations_per_run();
         let progress = |p: BenchProgress| ctx.record(p.completed, p.total, f64::NAN, per_run * p.completed as u64);

@@ -177,6 +177,10 @@ pub struct IkRequest {
     pub variants: crate::kinematics::ik::IkVariants,
 }
 
+fn method_is_closed_form(method: IkMethod) -> bool {
+    method != IkMethod::Numeric
+}
+
 /// Inverse kinematics: a tool pose → every joint solution within the limits.
 #[utoipa::path(post, path = "/v1/kinematics/ik", tag = "kinematics", security(("bearer" = [])),
     request_body = IkRequest,
@@ -197,16 +201,19 @@ pub async fn ik(
     let arm = request.arm.unwrap_or_default();
     arm.validate("arm").map_err(invalid)?;
     let target = request.pose.isometry()?;
+    // The closed form takes microseconds (at most 512 variants): it answers at once instead of
+    // queueing behind long plans; only the numeric search goes to the pool.
+    let closed_form =
+        method_is_closed_form(request.method) && crate::kinematics::ik_analytic::AnalyticIk::new(&arm).is_ok();
     let (seed, method, variants) = (request.seed, request.method, request.variants);
-    let result = state
-        .on_pool(move || {
-            let mut result = crate::kinematics::solve(&arm, &target, seed.as_deref(), method)?;
-            if variants == crate::kinematics::ik::IkVariants::All {
-                crate::kinematics::ik::expand_variants(&mut result, &arm, seed.as_deref());
-            }
-            Ok::<_, crate::kinematics::KinematicsError>(result)
-        })
-        .await?;
+    let solve = move || {
+        let mut result = crate::kinematics::solve(&arm, &target, seed.as_deref(), method)?;
+        if variants == crate::kinematics::ik::IkVariants::All {
+            crate::kinematics::ik::expand_variants(&mut result, &arm, seed.as_deref());
+        }
+        Ok::<_, crate::kinematics::KinematicsError>(result)
+    };
+    let result = if closed_form { solve() } else { state.on_pool(solve).await? };
     let result = result.map_err(invalid)?;
     if let (true, Some(why)) = (result.solutions.is_empty(), &result.unreachable) {
         return Err(ApiError::from(PlanError::NoIkSolution {

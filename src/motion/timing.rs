@@ -275,7 +275,8 @@ impl TimedPath {
         let max_points = max_points.max(2);
         let mut dt = dt;
         // Compared as floats: a huge duration must not overflow the sample count.
-        if !((self.duration / dt).ceil() + 1.0 <= max_points as Real) {
+        let needed = (self.duration / dt).ceil() + 1.0;
+        if needed.is_nan() || needed > max_points as Real {
             dt = self.duration / (max_points - 1) as Real;
         }
         let steps = (self.duration / dt).floor() as usize;
