@@ -146,3 +146,75 @@ async fn the_bearer_scheme_ignores_case_and_two_authorization_headers_are_refuse
     assert_eq!(status_with(&app, &["Bearer s3cret", "Bearer wrong"]).await, StatusCode::UNAUTHORIZED);
     assert_eq!(status_with(&app, &["Bearer wrong", "Bearer s3cret"]).await, StatusCode::UNAUTHORIZED);
 }
+
+async fn post_encoded(app: &axum::Router, encoding: &str, body: Vec<u8>) -> api_support::Answer {
+    let request = Request::post("/v1/kinematics/fk")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::CONTENT_ENCODING, encoding)
+        .body(Body::from(body))
+        .expect("valid request");
+    let response = app.clone().oneshot(request).await.expect("infallible");
+    let status = response.status();
+    let headers = response.headers().clone();
+    let bytes = http_body_util::BodyExt::collect(response.into_body()).await.expect("reads").to_bytes();
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    let body = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
+    api_support::Answer { status, headers, body, text }
+}
+
+fn gzip(bytes: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    e.write_all(bytes).expect("compresses");
+    e.finish().expect("compresses")
+}
+
+fn zlib(bytes: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut e = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+    e.write_all(bytes).expect("compresses");
+    e.finish().expect("compresses")
+}
+
+#[tokio::test]
+async fn gzip_and_deflate_bodies_are_inflated_within_the_limit_and_other_encodings_are_415() {
+    let (_, app) = app_with(config(1, 2));
+    let fk = br#"{"joints": [0, 0, 0, 0, 0, 0]}"#;
+    let plain = post(&app, "/v1/kinematics/fk", &serde_json::from_slice(fk).expect("JSON")).await;
+    assert_eq!(plain.status, StatusCode::OK);
+    for (encoding, body) in [("gzip", gzip(fk)), ("deflate", zlib(fk))] {
+        let answer = post_encoded(&app, encoding, body).await;
+        assert_eq!(answer.status, StatusCode::OK, "{encoding}: {}", answer.text);
+        assert_eq!(answer.body, plain.body, "{encoding} gives the same answer as plain JSON");
+    }
+    let answer = post_encoded(&app, "br", fk.to_vec()).await;
+    assert_eq!((answer.status, answer.code()), (StatusCode::UNSUPPORTED_MEDIA_TYPE, "UNSUPPORTED_MEDIA_TYPE"));
+    // 4 MiB of spaces inflate from a few KiB: the limit (1 MiB) bounds the inflated size.
+    let bomb = format!("{{\"joints\": [0, 0, 0, 0, 0, 0]{}}}", " ".repeat(4 << 20));
+    let packed = gzip(bomb.as_bytes());
+    assert!(packed.len() < 64 * 1024);
+    let answer = post_encoded(&app, "gzip", packed).await;
+    assert_eq!((answer.status, answer.code()), (StatusCode::PAYLOAD_TOO_LARGE, "PAYLOAD_TOO_LARGE"), "{}", answer.text);
+}
+
+#[tokio::test]
+async fn not_json_is_400_and_json_of_the_wrong_shape_is_422_at_the_top_and_in_a_batch() {
+    let (_, app) = app_with(config(1, 2));
+    for body in [&b"hello"[..], b"\xef\xbb\xbf{}", b"{\"seed\": 1, \"start\": {\"position\": [1, 2"] {
+        let answer =
+            api_support::send_raw(&app, axum::http::Method::POST, "/v1/plan", Some("application/json"), body.to_vec())
+                .await;
+        assert_eq!(
+            (answer.status, answer.code()),
+            (StatusCode::BAD_REQUEST, "INVALID_REQUEST"),
+            "{body:?}: {}",
+            answer.text
+        );
+        assert_ne!(answer.field(), "?");
+    }
+    let wrong = json!({ "start": { "position": [1, 2, 3, 4] }, "goal": { "position": [1, 2, 3] } });
+    let top = post(&app, "/v1/plan", &wrong).await;
+    assert_eq!(top.status, StatusCode::UNPROCESSABLE_ENTITY, "{}", top.text);
+    let batch = post(&app, "/v1/plan/batch", &json!({ "requests": [wrong] })).await;
+    assert_eq!(batch.body["results"][0]["status"], json!(422), "{}", batch.text);
+}

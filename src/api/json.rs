@@ -50,16 +50,35 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
 }
 
 /// Parses `bytes` as `T`; a failure names the field, prefixed with `prefix` (e.g. `requests[2]`).
-/// Not JSON at all → 400; JSON of the wrong shape → 422.
+/// The one rule: bytes that are not JSON at all (syntax, truncated, a BOM, UTF-16) → 400;
+/// valid JSON of the wrong shape (a wrong field, a wrong-length array, not an object) → 422,
+/// the same inside a batch as at the top level.
 pub fn parse<T: DeserializeOwned>(bytes: &[u8], prefix: &str) -> Result<T, ApiError> {
+    let is_json = || serde_json::from_slice::<serde::de::IgnoredAny>(bytes).is_ok();
     if bytes.iter().find(|b| !b.is_ascii_whitespace()).is_some_and(|&b| b != b'{') {
-        return Err(not_an_object(prefix));
+        return Err(if is_json() { not_an_object(prefix) } else { not_json(prefix) });
     }
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let value =
-        serde_path_to_error::deserialize(&mut de).map_err(|e| rejection(&e.path().to_string(), e.inner(), prefix))?;
-    de.end().map_err(|e| rejection(".", &e, prefix))?;
-    Ok(value)
+    let shaped = serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| (e.path().to_string(), e.into_inner()))
+        .and_then(|value| de.end().map(|()| value).map_err(|e| (".".to_owned(), e)));
+    shaped.map_err(|(path, inner)| {
+        let mut e = rejection(&path, &inner, prefix);
+        e.status = if is_json() { StatusCode::UNPROCESSABLE_ENTITY } else { StatusCode::BAD_REQUEST };
+        if e.status == StatusCode::BAD_REQUEST || path.contains('?') {
+            // Serde's path is a guess when the bytes end early; name no field then.
+            e.detail.field = (!prefix.is_empty()).then(|| prefix.to_owned());
+        }
+        e
+    })
+}
+
+fn not_json(prefix: &str) -> ApiError {
+    let detail = ErrorDetail::new(ErrorCode::InvalidRequest, "the body is not JSON (UTF-8, no byte-order mark)");
+    ApiError::with_status(
+        StatusCode::BAD_REQUEST,
+        ErrorDetail { field: (!prefix.is_empty()).then(|| prefix.to_owned()), ..detail },
+    )
 }
 
 /// Converts `value` to `T`, naming the field at fault under `prefix`.
@@ -113,6 +132,15 @@ mod tests {
         assert!(e.detail.field.is_some_and(|f| f.starts_with("requests[3]")));
         let e = parse::<PlanRequest>(b" [null, null]", "").expect_err("an array is not a request");
         assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY);
+        for not_json in [&b"hello"[..], b"\xef\xbb\xbf{}", b"\xff\xfe{\x00}\x00"] {
+            let e = parse::<PlanRequest>(not_json, "").expect_err("not JSON");
+            assert_eq!(e.status, StatusCode::BAD_REQUEST, "{not_json:?}");
+        }
+        let e = parse::<PlanRequest>(br#"{"seed": 1, "start": {"position": [1, 2"#, "").expect_err("truncated");
+        assert_eq!((e.status, e.detail.field), (StatusCode::BAD_REQUEST, None));
+        let body = br#"{"start": {"position": [1, 2, 3, 4]}, "goal": {"position": [1, 2, 3]}}"#;
+        let e = parse::<PlanRequest>(body, "").expect_err("a wrong-length array");
+        assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY, "{}", e.detail.message);
     }
 
     #[test]
