@@ -1,0 +1,78 @@
+//! IGEO's returned path on scenes it was never tuned on: paper-like scenes (1-4 radius-100
+//! spheres placed as in `scenarios/paper.json`) and cluttered ones (6-20 spheres of radius
+//! 40-90 mm), against an independent shortest-length reference (`planning_support`).
+
+mod planning_support;
+
+use std::time::Instant;
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+
+use eyrie::planning::igeo::Igeo;
+use eyrie::planning::refine::{RefineOptions, polyline_length, refine, strictly_clear};
+use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::scenarios;
+use planning_support::{Scene, cluttered, paper_like, reference_length};
+
+fn problem(scene: &Scene) -> PointProblem {
+    PointProblem::new(scene.start, scene.goal, scene.spheres.clone(), 0.0, 3)
+}
+
+/// Ratios (returned length / reference) of IGEO 50 × 200 + refinement over `seeds` seeds.
+fn ratios(scene: &Scene, reference: f64, seeds: u64) -> Vec<f64> {
+    let p = problem(scene);
+    (0..seeds)
+        .map(|seed| {
+            let mut rng = StdRng::seed_from_u64(seed);
+            let out = Igeo::default().run(&p, &Budget::new(50, 200), &mut rng, &mut RunControl::none());
+            let path = refine(&p, &out.best, &RefineOptions::default(), &RunControl::none(), None)
+                .expect("no deadline, no cancel");
+            assert!(strictly_clear(&p, &path), "{} seed {seed}: returned path collides", scene.name);
+            let points: Vec<[f64; 3]> = path.clone();
+            assert!(planning_support::clearance(&points, &scene.spheres) > 0.0, "{} seed {seed}", scene.name);
+            polyline_length(&path) / reference
+        })
+        .collect()
+}
+
+#[test]
+fn the_reference_matches_the_recorded_shortest_lengths() {
+    for s in scenarios::with_prefix("paper/") {
+        let scene = Scene {
+            name: s.name.clone(),
+            start: s.start.position.expect("position"),
+            goal: s.goal.position.expect("position"),
+            spheres: s.obstacles.clone(),
+        };
+        let t = Instant::now();
+        let r = reference_length(&scene);
+        let recorded = s.shortest_length.expect("recorded");
+        eprintln!("{}: reference {r:.3} recorded {recorded:.3} ({:.2?})", s.name, t.elapsed());
+        assert!((r / recorded - 1.0).abs() < 2e-4, "{}: {r} vs {recorded}", s.name);
+    }
+}
+
+#[test]
+#[ignore = "measurement: prints the ratio distribution over many scenes"]
+fn measure_unseen_scenes() {
+    let mut scenes: Vec<Scene> = Vec::new();
+    for seed in 0..6 {
+        for k in 1..=4 {
+            scenes.push(paper_like(100 + seed, k));
+        }
+    }
+    for seed in 0..6 {
+        scenes.push(cluttered(200 + seed, 6 + (seed as usize * 14) / 5));
+    }
+    for scene in &scenes {
+        let t = Instant::now();
+        let reference = reference_length(scene);
+        let rt = t.elapsed();
+        let r = ratios(scene, reference, 30);
+        let mean = r.iter().sum::<f64>() / r.len() as f64;
+        let worst = r.iter().copied().fold(0.0, f64::max);
+        let bad = r.iter().filter(|v| **v > 1.001).count();
+        eprintln!("{:28} ref {reference:8.3} ({rt:.1?}) mean {mean:.5} worst {worst:.5} >1.001: {bad}", scene.name);
+    }
+}
