@@ -10,7 +10,8 @@ use rand::SeedableRng;
 use rand::rngs::StdRng;
 
 use eyrie::planning::igeo::Igeo;
-use eyrie::planning::refine::{RefineOptions, polyline_length, refine, strictly_clear};
+use eyrie::planning::refine::{RefineOptions, polyline_length, strictly_clear};
+use eyrie::planning::refine_select::{SelectOptions, refine_candidates};
 use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
 use eyrie::scenarios;
 use planning_support::{Scene, cluttered, paper_like, reference_length};
@@ -26,8 +27,16 @@ fn ratios(scene: &Scene, reference: f64, seeds: u64) -> Vec<f64> {
         .map(|seed| {
             let mut rng = StdRng::seed_from_u64(seed);
             let out = Igeo::default().run(&p, &Budget::new(50, 200), &mut rng, &mut RunControl::none());
-            let path = refine(&p, &out.best, &RefineOptions::default(), &RunControl::none(), None)
-                .expect("no deadline, no cancel");
+            let refined = refine_candidates(
+                &p,
+                &out.candidates,
+                &RefineOptions::default(),
+                &SelectOptions::default(),
+                &RunControl::none(),
+                None,
+            )
+            .expect("no deadline, no cancel");
+            let path = refined.points;
             assert!(strictly_clear(&p, &path), "{} seed {seed}: returned path collides", scene.name);
             let points: Vec<[f64; 3]> = path.clone();
             assert!(planning_support::clearance(&points, &scene.spheres) > 0.0, "{} seed {seed}", scene.name);

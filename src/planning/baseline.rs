@@ -137,7 +137,15 @@ impl<'a, 'c> BudgetedRun<'a, 'c> {
     }
 
     fn finish(self, stop: StopReason) -> Outcome {
-        Outcome { best: self.best, best_value: self.best_value, curve: self.curve, evaluations: self.evaluations, stop }
+        let candidates = vec![self.best.clone()];
+        Outcome {
+            best: self.best,
+            best_value: self.best_value,
+            curve: self.curve,
+            evaluations: self.evaluations,
+            stop,
+            candidates,
+        }
     }
 }
 

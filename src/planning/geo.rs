@@ -203,12 +203,17 @@ impl<'a, 'c> RunLoop<'a, 'c> {
     /// The run's outcome from the flock's best memory.
     pub fn outcome(self, flock: &Flock, stop: StopReason) -> Outcome {
         let b = flock.best();
+        let mut order: Vec<usize> = (0..flock.size).collect();
+        order.sort_by(|&i, &j| flock.f_mem[i].total_cmp(&flock.f_mem[j]).then(i.cmp(&j)));
+        order.retain(|&i| i != b);
+        order.insert(0, b);
         Outcome {
             best: flock.memory(b).to_vec(),
             best_value: flock.f_mem[b],
             curve: self.curve,
             evaluations: self.evaluations,
             stop,
+            candidates: order.iter().map(|&i| flock.memory(i).to_vec()).collect(),
         }
     }
 }

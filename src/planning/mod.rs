@@ -17,6 +17,7 @@ pub mod polish;
 pub mod problem;
 pub mod pso;
 pub mod refine;
+pub mod refine_select;
 pub mod registry;
 pub mod sa;
 

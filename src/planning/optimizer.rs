@@ -129,6 +129,9 @@ pub struct Outcome {
     pub evaluations: u64,
     /// Why it stopped.
     pub stop: StopReason,
+    /// Points the run ends with, best first (the best included): a GEO-family flock's
+    /// memories; a baseline's best only. A refiner may start from several of them.
+    pub candidates: Vec<Vec<Real>>,
 }
 
 /// One optimisation algorithm.

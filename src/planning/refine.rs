@@ -83,7 +83,8 @@ pub fn resample(points: &[P3], count: usize) -> Vec<Real> {
 
 /// Refines decision vector `x` of `problem` into a path (start … goal, mm). Returns the
 /// optimiser's own path, shortcut, when refinement does not give a strictly clear, shorter
-/// one. Checks `control`'s flag and `deadline` every 100 evaluations.
+/// one. Checks `control`'s flag and `deadline` every 100 evaluations. One candidate of
+/// [`super::refine_select::refine_candidates`], which also counts the evaluations.
 pub fn refine(
     problem: &PointProblem,
     x: &[Real],
@@ -92,19 +93,31 @@ pub fn refine(
     deadline: Option<Instant>,
 ) -> Result<Vec<P3>, StopReason> {
     let original = problem.points(x);
-    let base = if strictly_clear(problem, &original) { shortcut(problem, &original) } else { original };
+    let mut evaluations = 0;
+    refine_points(problem, &original, options, control, deadline, &mut evaluations)
+}
+
+/// The refinement of polyline `original` (start … goal, mm): shortcut, resample to
+/// `options.points`, the gradient stage (at most `options.max_evaluations`, each one added to
+/// `evaluations`), shortcut again; the result if strictly clear and shorter, else `original`
+/// shortcut.
+pub fn refine_points(
+    problem: &PointProblem,
+    original: &[P3],
+    options: &RefineOptions,
+    control: &RunControl<'_>,
+    deadline: Option<Instant>,
+    evaluations: &mut u64,
+) -> Result<Vec<P3>, StopReason> {
+    let base = if strictly_clear(problem, original) { shortcut(problem, original) } else { original.to_vec() };
     let fine = problem.with_waypoints(options.points);
     let mut stage = Bfgs::new(&resample(&base, options.points), options.first_step);
     for e in 0..options.max_evaluations {
         if e % 100 == 0 {
-            if control.cancelled() {
-                return Err(StopReason::Cancelled);
-            }
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return Err(StopReason::Deadline);
-            }
+            check(control, deadline)?;
         }
         stage.step(&fine);
+        *evaluations += 1;
         if stage.converged() {
             break;
         }
@@ -114,4 +127,15 @@ pub fn refine(
     let better = strictly_clear(problem, &refined)
         && (!strictly_clear(problem, &base) || polyline_length(&refined) < polyline_length(&base));
     Ok(if better { refined } else { base })
+}
+
+/// `Err` with the reason when `control`'s flag is raised or `deadline` has passed.
+pub(crate) fn check(control: &RunControl<'_>, deadline: Option<Instant>) -> Result<(), StopReason> {
+    if control.cancelled() {
+        return Err(StopReason::Cancelled);
+    }
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        return Err(StopReason::Deadline);
+    }
+    Ok(())
 }

@@ -1,0 +1,136 @@
+//! Choosing the class before refining: the optimiser's best path can sit on the wrong side of
+//! a sphere, a local optimum that refinement cannot leave. So several distinct candidates (a
+//! flock's memories) each get a short, coarse gradient stage; the best few are refined fully
+//! ([`super::refine::refine_points`]) and the shortest strictly clear result wins. Every
+//! evaluation is counted.
+
+use std::time::Instant;
+
+use super::polish::Bfgs;
+use super::refine::{RefineOptions, check, refine_points, resample, shortcut, strictly_clear, polyline_length};
+use super::{Objective, PointProblem, RunControl, StopReason};
+use crate::geometry::segment_sphere::P3;
+use crate::math::Real;
+
+/// How candidates are chosen and compared; [`SelectOptions::default`] is what plans use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SelectOptions {
+    /// Most candidates given a coarse stage (default 8).
+    pub max_candidates: usize,
+    /// Two candidates are distinct when their paths, resampled to 8 points by arc length,
+    /// differ by more than this somewhere (mm, default 30).
+    pub distinct: Real,
+    /// A candidate is considered only if its objective is within this share above the best's
+    /// (default 0.25).
+    pub slack: Real,
+    /// Interior points of the coarse stage (default 12).
+    pub coarse_points: usize,
+    /// Most evaluations of one candidate's coarse stage (default 300).
+    pub coarse_evaluations: usize,
+    /// Candidates refined fully, best coarse value first (default 2).
+    pub finalists: usize,
+}
+
+impl Default for SelectOptions {
+    fn default() -> Self {
+        Self { max_candidates: 8, distinct: 30.0, slack: 0.25, coarse_points: 12, coarse_evaluations: 300, finalists: 2 }
+    }
+}
+
+/// A refined path and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// The path, start … goal (mm).
+    pub points: Vec<P3>,
+    /// Objective evaluations spent on refinement (candidate scoring, coarse and fine stages).
+    pub evaluations: u64,
+    /// Distinct candidates given a coarse stage.
+    pub candidates: usize,
+}
+
+/// Refines the best of `candidates` (decision vectors of `problem`, best first; at least one)
+/// into the shortest strictly clear path it can find: picks distinct candidates, runs a coarse
+/// stage on each, refines the best `finalists` fully. Falls back to what
+/// [`super::refine::refine`] gives on the first candidate.
+pub fn refine_candidates(
+    problem: &PointProblem,
+    candidates: &[Vec<Real>],
+    options: &RefineOptions,
+    select: &SelectOptions,
+    control: &RunControl<'_>,
+    deadline: Option<Instant>,
+) -> Result<Refined, StopReason> {
+    let mut evaluations = 0u64;
+    let picked = pick_distinct(problem, candidates, select, &mut evaluations);
+    let coarse = problem.with_waypoints(select.coarse_points);
+    let mut scored: Vec<(Real, Vec<P3>)> = Vec::with_capacity(picked.len());
+    for original in &picked {
+        check(control, deadline)?;
+        let base = if strictly_clear(problem, original) { shortcut(problem, original) } else { original.clone() };
+        let mut stage = Bfgs::new(&resample(&base, select.coarse_points), options.first_step);
+        for _ in 0..select.coarse_evaluations {
+            stage.step(&coarse);
+            evaluations += 1;
+            if stage.converged() {
+                break;
+            }
+        }
+        scored.push((stage.value(), coarse.points(stage.point())));
+    }
+    // Stable: equal values keep the candidates' order.
+    let mut order: Vec<usize> = (0..scored.len()).collect();
+    order.sort_by(|&a, &b| scored[a].0.total_cmp(&scored[b].0));
+    let mut results = Vec::new();
+    for &i in order.iter().take(select.finalists.max(1)) {
+        results.push(refine_points(problem, &scored[i].1, options, control, deadline, &mut evaluations)?);
+    }
+    // The first candidate's own refinement is the fallback when no finalist is clear.
+    let clear_best = results
+        .iter()
+        .filter(|p| strictly_clear(problem, p))
+        .min_by(|a, b| polyline_length(a).total_cmp(&polyline_length(b)))
+        .cloned();
+    let points = match clear_best {
+        Some(p) => p,
+        None => refine_points(problem, &problem.points(&candidates[0]), options, control, deadline, &mut evaluations)?,
+    };
+    Ok(Refined { points, evaluations, candidates: picked.len() })
+}
+
+/// Up to `max_candidates` polylines from `candidates`, best first, each within `slack` of the
+/// best objective and farther than `distinct` from every one picked before it. Scoring a
+/// candidate costs one evaluation, added to `evaluations`.
+fn pick_distinct(
+    problem: &PointProblem,
+    candidates: &[Vec<Real>],
+    select: &SelectOptions,
+    evaluations: &mut u64,
+) -> Vec<Vec<P3>> {
+    let mut picked: Vec<Vec<P3>> = Vec::new();
+    let mut shapes: Vec<Vec<Real>> = Vec::new();
+    let mut limit = Real::INFINITY;
+    for c in candidates {
+        if picked.len() >= select.max_candidates.max(1) {
+            break;
+        }
+        let value = problem.value(c);
+        *evaluations += 1;
+        if picked.is_empty() {
+            limit = if value.is_finite() { value * (1.0 + select.slack) } else { Real::INFINITY };
+        } else if !(value <= limit) {
+            continue;
+        }
+        let points = problem.points(c);
+        let shape = resample(&points, 8);
+        let far = |s: &Vec<Real>| {
+            s.chunks_exact(3).zip(shape.chunks_exact(3)).any(|(a, b)| {
+                (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<Real>() > select.distinct * select.distinct
+            })
+        };
+        if shapes.iter().all(far) {
+            shapes.push(shape);
+            picked.push(points);
+        }
+    }
+    picked
+}
