@@ -63,6 +63,20 @@ fn the_reference_matches_the_recorded_shortest_lengths() {
 }
 
 #[test]
+#[ignore = "measurement: the scenes where the optimiser's best class was often wrong"]
+fn measure_hard_scenes() {
+    let scenes = [paper_like(101, 2), paper_like(102, 3), paper_like(102, 4), cluttered(202, 11), cluttered(203, 14), cluttered(205, 20)];
+    for scene in &scenes {
+        let reference = reference_length(scene);
+        let r = ratios(scene, reference, 30);
+        let mean = r.iter().sum::<f64>() / r.len() as f64;
+        let worst = r.iter().copied().fold(0.0, f64::max);
+        let bad = r.iter().filter(|v| **v > 1.001).count();
+        eprintln!("{:28} ref {reference:8.3} mean {mean:.5} worst {worst:.5} >1.001: {bad}", scene.name);
+    }
+}
+
+#[test]
 #[ignore = "measurement: prints the ratio distribution over many scenes"]
 fn measure_unseen_scenes() {
     let mut scenes: Vec<Scene> = Vec::new();

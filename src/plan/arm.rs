@@ -120,5 +120,6 @@ pub fn plan_arm_mode(
         tool_path: Some(delivered.tool_path),
         warnings,
         obstacles: valid.obstacles.clone(),
+        refine_evaluations: 0,
     })
 }

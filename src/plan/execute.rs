@@ -10,7 +10,8 @@ use super::validate::{Validated, validate};
 use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::geometry::segment_sphere::P3;
 use crate::math::Real;
-use crate::planning::refine::{RefineOptions, refine};
+use crate::planning::refine::RefineOptions;
+use crate::planning::refine_select::{SelectOptions, refine_candidates};
 use crate::planning::{Budget, PointProblem, RunControl, StopReason, registry};
 
 /// Plans `request`: point mode (the paper's problem) here; arm mode through [`plan_arm_mode`].
@@ -95,9 +96,23 @@ fn plan_point_mode(
     stop_error(outcome.stop, request)?;
     let optimizer_points = problem.points(&outcome.best);
     let optimizer_path = path_report(&problem, &optimizer_points);
+    let mut refine_evaluations = 0;
     let path = if request.refine {
-        let points = refine(&problem, &outcome.best, &RefineOptions::default(), control, deadline)
-            .or_else(|stop| stop_error(stop, request).map(|()| optimizer_points.clone()))?;
+        let refined = refine_candidates(
+            &problem,
+            &outcome.candidates,
+            &RefineOptions::default(),
+            &SelectOptions::default(),
+            control,
+            deadline,
+        );
+        let points = match refined {
+            Ok(r) => {
+                refine_evaluations = r.evaluations;
+                r.points
+            }
+            Err(stop) => stop_error(stop, request).map(|()| optimizer_points.clone())?,
+        };
         path_report(&problem, &points)
     } else {
         optimizer_path.clone()
@@ -126,6 +141,7 @@ fn plan_point_mode(
         tool_path: None,
         warnings: Vec::new(),
         obstacles: valid.obstacles.clone(),
+        refine_evaluations,
     };
     attach_motion(request, valid, &mut result)?;
     result.elapsed_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -71,4 +71,9 @@ pub struct PlanResult {
     /// that the result alone can be drawn (`/v1/jobs/{id}/plots/path.svg`).
     #[serde(default)]
     pub obstacles: Vec<Sphere>,
+    /// Objective evaluations the point-path refinement spent on top of `evaluations`
+    /// (candidate scoring, coarse and fine gradient stages); 0 in arm mode, whose shortcutting
+    /// uses certificate checks, and without `refine`.
+    #[serde(default)]
+    pub refine_evaluations: u64,
 }

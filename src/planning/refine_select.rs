@@ -15,25 +15,29 @@ use crate::math::Real;
 /// How candidates are chosen and compared; [`SelectOptions::default`] is what plans use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SelectOptions {
-    /// Most candidates given a coarse stage (default 8).
+    /// Most candidates given a coarse stage (default 16).
     pub max_candidates: usize,
     /// Two candidates are distinct when their paths, resampled to 8 points by arc length,
-    /// differ by more than this somewhere (mm, default 30).
+    /// differ by more than this somewhere (mm, default 20).
     pub distinct: Real,
     /// A candidate is considered only if its objective is within this share above the best's
-    /// (default 0.25).
+    /// (default 1).
     pub slack: Real,
     /// Interior points of the coarse stage (default 12).
     pub coarse_points: usize,
     /// Most evaluations of one candidate's coarse stage (default 300).
     pub coarse_evaluations: usize,
-    /// Candidates refined fully, best coarse value first (default 2).
+    /// Candidates refined fully, best coarse value first (default 3).
     pub finalists: usize,
+    /// Detour candidates added to the flock's: start → one point → goal, the point at the
+    /// middle of the start–goal line, pushed off it by 1.5 × the largest radius plus clearance
+    /// in this many directions evenly spaced around it (default 8; 0 for none).
+    pub detours: usize,
 }
 
 impl Default for SelectOptions {
     fn default() -> Self {
-        Self { max_candidates: 8, distinct: 30.0, slack: 0.25, coarse_points: 12, coarse_evaluations: 300, finalists: 2 }
+        Self { max_candidates: 16, distinct: 20.0, slack: 1.0, coarse_points: 12, coarse_evaluations: 300, finalists: 3, detours: 8 }
     }
 }
 
@@ -61,7 +65,8 @@ pub fn refine_candidates(
     deadline: Option<Instant>,
 ) -> Result<Refined, StopReason> {
     let mut evaluations = 0u64;
-    let picked = pick_distinct(problem, candidates, select, &mut evaluations);
+    let mut picked = pick_distinct(problem, candidates, select, &mut evaluations);
+    picked.extend(detours(problem, select.detours));
     let coarse = problem.with_waypoints(select.coarse_points);
     let mut scored: Vec<(Real, Vec<P3>)> = Vec::with_capacity(picked.len());
     for original in &picked {
@@ -95,6 +100,35 @@ pub fn refine_candidates(
         None => refine_points(problem, &problem.points(&candidates[0]), options, control, deadline, &mut evaluations)?,
     };
     Ok(Refined { points, evaluations, candidates: picked.len() })
+}
+
+/// `count` polylines start → via → goal, `via` the middle of the start–goal line pushed off it
+/// by 1.5 × (largest radius + clearance) in `count` directions evenly spaced around it.
+fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
+    let (s, g) = (problem.start(), problem.goal());
+    let d: P3 = [g[0] - s[0], g[1] - s[1], g[2] - s[2]];
+    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let Some(largest) = problem.spheres().iter().map(|o| o.radius).reduce(Real::max) else { return Vec::new() };
+    if len == 0.0 || count == 0 {
+        return Vec::new();
+    }
+    let u = d.map(|v| v / len);
+    let helper: P3 = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let cross = |a: &P3, b: &P3| -> P3 { [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]] };
+    let v = cross(&u, &helper);
+    let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let v = v.map(|c| c / vn);
+    let w = cross(&u, &v);
+    let offset = 1.5 * (largest + problem.clearance());
+    (0..count)
+        .map(|k| {
+            let phi = k as Real * std::f64::consts::TAU / count as Real;
+            let via: P3 = std::array::from_fn(|i| {
+                0.5 * (s[i] + g[i]) + offset * (phi.cos() * v[i] + phi.sin() * w[i])
+            });
+            vec![s, via, g]
+        })
+        .collect()
 }
 
 /// Up to `max_candidates` polylines from `candidates`, best first, each within `slack` of the
