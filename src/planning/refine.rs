@@ -14,7 +14,7 @@ use crate::math::Real;
 /// How the refiner works; [`RefineOptions::default`] is what plans use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RefineOptions {
-    /// Interior points of the refined polyline before the final shortcut (default 32).
+    /// Interior points of the refined polyline before the final shortcut (default 48).
     pub points: usize,
     /// Most gradient-stage evaluations (default 2,000).
     pub max_evaluations: usize,
@@ -24,7 +24,7 @@ pub struct RefineOptions {
 
 impl Default for RefineOptions {
     fn default() -> Self {
-        Self { points: 32, max_evaluations: 2_000, first_step: 1.0 }
+        Self { points: 48, max_evaluations: 2_000, first_step: 1.0 }
     }
 }
 

@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use super::polish::Bfgs;
-use super::refine::{RefineOptions, check, refine_points, resample, shortcut, strictly_clear, polyline_length};
+use super::refine::{RefineOptions, check, polyline_length, refine_points, resample, shortcut, strictly_clear};
 use super::{Objective, PointProblem, RunControl, StopReason};
 use crate::geometry::segment_sphere::P3;
 use crate::math::Real;
@@ -37,7 +37,15 @@ pub struct SelectOptions {
 
 impl Default for SelectOptions {
     fn default() -> Self {
-        Self { max_candidates: 16, distinct: 20.0, slack: 1.0, coarse_points: 12, coarse_evaluations: 300, finalists: 3, detours: 8 }
+        Self {
+            max_candidates: 16,
+            distinct: 20.0,
+            slack: 1.0,
+            coarse_points: 12,
+            coarse_evaluations: 300,
+            finalists: 3,
+            detours: 8,
+        }
     }
 }
 
@@ -114,7 +122,8 @@ fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
     }
     let u = d.map(|v| v / len);
     let helper: P3 = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
-    let cross = |a: &P3, b: &P3| -> P3 { [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]] };
+    let cross =
+        |a: &P3, b: &P3| -> P3 { [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]] };
     let v = cross(&u, &helper);
     let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let v = v.map(|c| c / vn);
@@ -123,9 +132,7 @@ fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
     (0..count)
         .map(|k| {
             let phi = k as Real * std::f64::consts::TAU / count as Real;
-            let via: P3 = std::array::from_fn(|i| {
-                0.5 * (s[i] + g[i]) + offset * (phi.cos() * v[i] + phi.sin() * w[i])
-            });
+            let via: P3 = std::array::from_fn(|i| 0.5 * (s[i] + g[i]) + offset * (phi.cos() * v[i] + phi.sin() * w[i]));
             vec![s, via, g]
         })
         .collect()
@@ -157,9 +164,9 @@ fn pick_distinct(
         let points = problem.points(c);
         let shape = resample(&points, 8);
         let far = |s: &Vec<Real>| {
-            s.chunks_exact(3).zip(shape.chunks_exact(3)).any(|(a, b)| {
-                (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<Real>() > select.distinct * select.distinct
-            })
+            s.chunks_exact(3)
+                .zip(shape.chunks_exact(3))
+                .any(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<Real>() > select.distinct * select.distinct)
         };
         if shapes.iter().all(far) {
             shapes.push(shape);
