@@ -158,7 +158,7 @@ fn pick_distinct(
         *evaluations += 1;
         if picked.is_empty() {
             limit = if value.is_finite() { value * (1.0 + select.slack) } else { Real::INFINITY };
-        } else if !(value <= limit) {
+        } else if value.is_nan() || value > limit {
             continue;
         }
         let points = problem.points(c);
