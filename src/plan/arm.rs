@@ -122,5 +122,6 @@ pub fn plan_arm_mode(
         warnings,
         obstacles: valid.obstacles.clone(),
         jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
+        refine_evaluations: 0,
     })
 }

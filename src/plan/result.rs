@@ -75,4 +75,9 @@ pub struct PlanResult {
     /// `acceleration_scaling`), when it is jerk-limited.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jerk_limit: Option<Vec<Real>>,
+    /// Objective evaluations the point-path refinement spent on top of `evaluations`
+    /// (candidate scoring, coarse and fine gradient stages); 0 in arm mode, whose shortcutting
+    /// uses certificate checks, and without `refine`.
+    #[serde(default)]
+    pub refine_evaluations: u64,
 }

@@ -97,6 +97,7 @@ pub fn plan_result(
         warnings: Vec::new(),
         obstacles: Vec::new(),
         jerk_limit: None,
+        refine_evaluations: 0,
     }
 }
 
