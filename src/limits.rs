@@ -30,3 +30,5 @@ pub const MAX_TRAJECTORY_POINTS: usize = 100_000;
 pub const MAX_COORDINATE_MM: f64 = 100_000.0;
 /// Most IK solutions returned when every `±2π` variant is asked for.
 pub const MAX_IK_SOLUTIONS: usize = 512;
+/// Most mesh triangles in one request, over every mesh obstacle.
+pub const MAX_TRIANGLES: usize = 100_000;

@@ -130,7 +130,11 @@ fn a_start_inside_a_sphere_names_the_link_and_the_sphere() {
     let elbow = skeleton(&arm, &q)[4];
     let mut obstacles = s.obstacles.clone();
     obstacles.push(eyrie::geometry::Sphere { center: elbow, radius: 20.0 });
-    let request = PlanRequest { scenario: Some("arm/a0".into()), obstacles: Some(obstacles), ..PlanRequest::default() };
+    let request = PlanRequest {
+        scenario: Some("arm/a0".into()),
+        obstacles: Some(obstacles.into_iter().map(Into::into).collect()),
+        ..PlanRequest::default()
+    };
     let err = execute(&request, &mut RunControl::none()).expect_err("start collides");
     match err {
         eyrie::plan::PlanError::StartInCollision { sphere, link, distance } => {

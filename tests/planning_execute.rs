@@ -31,10 +31,16 @@ fn validation_errors_name_the_field() {
     assert_eq!(field_of(&PlanRequest { population: 10_000, iterations: 1_000, ..base.clone() }), "iterations");
     assert_eq!(field_of(&PlanRequest { scenario: Some("paper/five".into()), ..base.clone() }), "scenario");
     let many = vec![Sphere { center: [0.0, 0.0, 1e4], radius: 1.0 }; 1001];
-    assert_eq!(field_of(&PlanRequest { obstacles: Some(many), ..base.clone() }), "obstacles");
+    assert_eq!(
+        field_of(&PlanRequest { obstacles: Some(many.into_iter().map(Into::into).collect()), ..base.clone() }),
+        "obstacles"
+    );
     let bad_radius =
         vec![Sphere { center: [0.0, 0.0, 0.0], radius: 1.0 }, Sphere { center: [0.0, 0.0, 0.0], radius: 0.0 }];
-    assert_eq!(field_of(&PlanRequest { obstacles: Some(bad_radius), ..base.clone() }), "obstacles[1].radius");
+    assert_eq!(
+        field_of(&PlanRequest { obstacles: Some(bad_radius.into_iter().map(Into::into).collect()), ..base.clone() }),
+        "obstacles[1].radius"
+    );
     assert_eq!(field_of(&PlanRequest { start: at([0.0, f64::NAN, 0.0]), ..base.clone() }), "start.position[1]");
     let no_goal = PlanRequest { scenario: None, start: at([0.0; 3]), ..base.clone() };
     assert_eq!(field_of(&no_goal), "goal");

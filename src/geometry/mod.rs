@@ -1,6 +1,21 @@
-//! Shapes and exact distance queries: segments against spheres, link capsules against spheres.
+//! Shapes and exact distance queries: segments against spheres, link capsules against spheres,
+//! and every other obstacle shape (box, cylinder, capsule, convex, mesh) on parry3d.
 
+pub mod error;
+pub mod mesh;
+pub mod obstacle;
+pub mod pose;
+pub mod robot_body;
+pub mod scene;
 pub mod segment_sphere;
+pub mod solid;
+pub mod solids;
 pub mod sphere;
 
+pub use error::GeometryError;
+pub use obstacle::{Obstacle, ShapeKind};
+pub use pose::Pose;
+pub use robot_body::RobotBody;
+pub use solid::{SegmentContact, Solid, SolidKind};
+pub use solids::Solids;
 pub use sphere::Sphere;

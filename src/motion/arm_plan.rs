@@ -84,11 +84,15 @@ pub struct ArmPlan {
 /// Checks that configuration `q` of `endpoint` (`start` or `goal`) is free.
 pub fn check_endpoint(model: &CollisionModel, q: &[Real], endpoint: &'static str) -> Result<(), PlanError> {
     match model.closest_contact(q) {
-        Some(Contact::Sphere { link, sphere, distance }) if distance <= 0.0 => Err(if endpoint == "start" {
-            PlanError::StartInCollision { sphere, link: Some(link), distance }
-        } else {
-            PlanError::GoalInCollision { sphere, link: Some(link), distance }
-        }),
+        Some(Contact::Sphere { link, sphere, distance } | Contact::Obstacle { link, obstacle: sphere, distance })
+            if distance <= 0.0 =>
+        {
+            Err(if endpoint == "start" {
+                PlanError::StartInCollision { sphere, link: Some(link), distance }
+            } else {
+                PlanError::GoalInCollision { sphere, link: Some(link), distance }
+            })
+        }
         Some(Contact::SelfCollision { link, other, distance }) if distance <= 0.0 => Err(PlanError::invalid(
             format!("{endpoint}.joints"),
             format!("link capsules {link} and {other} intersect (self-collision, {distance:.3} mm)"),

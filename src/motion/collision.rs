@@ -8,9 +8,12 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::query::details::distance_segment_segment;
 use parry3d_f64::shape::Segment;
 
-use crate::geometry::Sphere;
+use crate::geometry::{RobotBody, Solids, Sphere};
 use crate::kinematics::{ArmSpec, DhConvention};
 use crate::math::Real;
+
+/// With a BVH over the solids, clearances to solids are capped here (mm): still lower bounds.
+const SOLID_CLEARANCE_CAP: Real = 500.0;
 
 /// Segments shorter than this (mm) are no capsule.
 const MIN_CAPSULE_LENGTH: Real = 1e-9;
@@ -45,13 +48,24 @@ pub enum Contact {
         /// Distance between the capsule surfaces (mm, negative inside).
         distance: Real,
     },
+    /// A link capsule against a non-sphere obstacle (box, cylinder, capsule, convex, mesh).
+    Obstacle {
+        /// Polyline segment index of the capsule.
+        link: usize,
+        /// Index of the obstacle in the request's obstacles (planning scene objects after them).
+        obstacle: usize,
+        /// Signed distance from the capsule surface to the obstacle, less the clearance (mm).
+        distance: Real,
+    },
 }
 
 impl Contact {
     /// The signed distance (mm); negative means penetration.
     pub fn distance(&self) -> Real {
         match *self {
-            Contact::Sphere { distance, .. } | Contact::SelfCollision { distance, .. } => distance,
+            Contact::Sphere { distance, .. }
+            | Contact::SelfCollision { distance, .. }
+            | Contact::Obstacle { distance, .. } => distance,
         }
     }
 }
@@ -77,6 +91,8 @@ pub struct CollisionModel {
     centers: Vec<Vector>,
     reach: Vec<Real>,
     link_radius: Real,
+    solids: Solids,
+    clearance: Real,
 }
 
 /// Per-configuration clearances: per capsule (min over spheres) and per self-collision pair (mm).
@@ -147,7 +163,26 @@ impl CollisionModel {
             centers: spheres.iter().map(|s| Vector::from_array(s.center)).collect(),
             reach: spheres.iter().map(|s| s.radius + arm.link_radius + clearance).collect(),
             link_radius: arm.link_radius,
+            solids: Solids::default(),
+            clearance,
         }
+    }
+
+    /// The same model among `solids` too (their [`Solids::sphere_index`] also renames the
+    /// spheres of [`Contact::Sphere`] to their request indices).
+    pub fn with_solids(mut self, solids: Solids) -> Self {
+        self.solids = solids;
+        self
+    }
+
+    /// Signed distance from capsule `a`–`b` to the nearest solid, less the clearance (mm),
+    /// and that solid's request index.
+    fn solid_clearance(&self, a: Vector, b: Vector) -> Option<(Real, usize)> {
+        if self.solids.is_empty() {
+            return None;
+        }
+        let body = RobotBody::Capsule { a: a.to_array(), b: b.to_array(), radius: self.link_radius };
+        self.solids.closest_to_body(&body, SOLID_CLEARANCE_CAP).map(|(d, i)| (d - self.clearance, i))
     }
 
     /// Number of joints.
@@ -214,6 +249,9 @@ impl CollisionModel {
                 let proj = seg.project_local_point(*center, true).point;
                 best = best.min(proj.distance(*center) - reach);
             }
+            if let Some((d, _)) = self.solid_clearance(pts[c.segment], pts[c.segment + 1]) {
+                best = best.min(d);
+            }
             out.capsule.push(best);
         }
         out.pair.clear();
@@ -240,7 +278,10 @@ impl CollisionModel {
             let seg = Segment::new(pts[c.segment], pts[c.segment + 1]);
             for (sphere, (center, reach)) in self.centers.iter().zip(&self.reach).enumerate() {
                 let distance = seg.project_local_point(*center, true).point.distance(*center) - reach;
-                keep(Contact::Sphere { link: c.segment, sphere, distance });
+                keep(Contact::Sphere { link: c.segment, sphere: self.solids.sphere_index(sphere), distance });
+            }
+            if let Some((distance, obstacle)) = self.solid_clearance(pts[c.segment], pts[c.segment + 1]) {
+                keep(Contact::Obstacle { link: c.segment, obstacle, distance });
             }
         }
         let mut scratch = Clearances::default();

@@ -56,6 +56,19 @@ pub fn follow_point_path(
     obstacles: &[Sphere],
     settings: &FollowSettings,
 ) -> Result<FollowedMotion, Warning> {
+    let model = CollisionModel::new(arm, obstacles, settings.clearance);
+    follow_point_path_among(arm, points, start, goal, &model, settings)
+}
+
+/// As [`follow_point_path`], with the collision model given (spheres and any other solids).
+pub fn follow_point_path_among(
+    arm: &ArmSpec,
+    points: &[[Real; 3]],
+    start: &Endpoint,
+    goal: &Endpoint,
+    model: &CollisionModel,
+    settings: &FollowSettings,
+) -> Result<FollowedMotion, Warning> {
     let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
         return Err(warning("NO_TRAJECTORY", "the path is empty".into(), json!(null)));
     };
@@ -67,7 +80,6 @@ pub fn follow_point_path(
             return Err(warning(code, verdict.message, details));
         }
     }
-    let model = CollisionModel::new(arm, obstacles, settings.clearance);
     let start_rot = start
         .quaternion
         .map(quaternion)
@@ -127,7 +139,7 @@ pub fn follow_point_path(
         joints.push(sol.joints.clone());
     }
     let bound = MotionBound::new(arm);
-    if let Err((edge, check)) = certify_path(&model, &bound, &joints) {
+    if let Err((edge, check)) = certify_path(model, &bound, &joints) {
         let contact = model.closest_contact(&joints[edge + 1]);
         return Err(warning(
             "LINK_COLLISION",
@@ -140,10 +152,9 @@ pub fn follow_point_path(
         ));
     }
     let simplified = simplify(&joints, SIMPLIFY_TOLERANCE);
-    let joints = if certify_path(&model, &bound, &simplified).is_ok() { simplified } else { joints };
-    let delivered =
-        deliver(arm, &model, &joints, settings.velocity_scaling, settings.acceleration_scaling, settings.dt)
-            .map_err(|m| warning("TRAJECTORY_REJECTED", m, json!(null)))?;
+    let joints = if certify_path(model, &bound, &simplified).is_ok() { simplified } else { joints };
+    let delivered = deliver(arm, model, &joints, settings.velocity_scaling, settings.acceleration_scaling, settings.dt)
+        .map_err(|m| warning("TRAJECTORY_REJECTED", m, json!(null)))?;
     Ok(FollowedMotion { joints, delivered })
 }
 

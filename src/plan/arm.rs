@@ -69,7 +69,7 @@ pub fn plan_arm_mode(
     deadline: Option<Instant>,
 ) -> Result<PlanResult, PlanError> {
     let arm = arm_for(request, valid);
-    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance);
+    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(&arm, q));
     let start = resolve_joints(&arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(&arm, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(&arm, &start)))?;
@@ -120,5 +120,6 @@ pub fn plan_arm_mode(
         tool_path: Some(delivered.tool_path),
         warnings,
         obstacles: valid.obstacles.clone(),
+        shapes: Vec::new(),
     })
 }

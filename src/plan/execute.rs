@@ -20,10 +20,22 @@ pub fn execute(request: &PlanRequest, control: &mut RunControl<'_>) -> Result<Pl
     let started = Instant::now();
     let valid = validate(request)?;
     let deadline = request.deadline_ms.map(|ms| started + Duration::from_millis(ms));
-    match valid.mode {
+    let mut result = match valid.mode {
         Mode::Point => plan_point_mode(request, &valid, control, started, deadline),
         Mode::Arm => plan_arm_mode(request, &valid, control, started, deadline),
+    }?;
+    result.shapes = valid.solids.specs().to_vec();
+    if !valid.scene_ignored.is_empty() {
+        result.warnings.push(super::Warning {
+            code: "PLANNING_SCENE_FIELDS_IGNORED".into(),
+            message: format!(
+                "Eyrie uses only world.collision_objects of a planning scene; ignored: {}",
+                valid.scene_ignored.join(", ")
+            ),
+            details: serde_json::json!({ "ignored": valid.scene_ignored }),
+        });
     }
+    Ok(result)
 }
 
 /// Arm mode: the motion engineer's hook (joint-space planning of every link capsule).
@@ -39,10 +51,11 @@ fn plan_arm_mode(
 
 /// The point problem of a validated request.
 pub fn point_problem(request: &PlanRequest, valid: &Validated) -> PointProblem {
-    let problem = PointProblem::new(
+    let problem = PointProblem::with_solids(
         valid.start_point,
         valid.goal_point,
         valid.obstacles.clone(),
+        valid.solids.clone(),
         request.clearance,
         request.waypoints,
     );
@@ -126,6 +139,7 @@ fn plan_point_mode(
         tool_path: None,
         warnings: Vec::new(),
         obstacles: valid.obstacles.clone(),
+        shapes: Vec::new(),
     };
     attach_motion(request, valid, &mut result)?;
     result.elapsed_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -5,6 +5,7 @@ pub mod arm;
 pub mod error;
 pub mod execute;
 pub mod motion_step;
+pub mod obstacles;
 pub mod request;
 pub mod result;
 pub mod validate;

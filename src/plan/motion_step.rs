@@ -4,7 +4,8 @@
 
 use super::validate::Validated;
 use super::{PlanError, PlanRequest, PlanResult};
-use crate::motion::follow::{FollowSettings, follow_point_path};
+use crate::motion::collision::CollisionModel;
+use crate::motion::follow::{FollowSettings, follow_point_path_among};
 
 /// Attaches the arm's motion along `result.path` to `result`.
 pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
@@ -14,7 +15,8 @@ pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut Plan
         dt: request.dt,
         clearance: request.clearance,
     };
-    match follow_point_path(&valid.arm, &result.path.points, &valid.start, &valid.goal, &valid.obstacles, &settings) {
+    let model = CollisionModel::new(&valid.arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
+    match follow_point_path_among(&valid.arm, &result.path.points, &valid.start, &valid.goal, &model, &settings) {
         Ok(motion) => {
             result.path.joints = Some(motion.joints);
             result.trajectory = Some(motion.delivered.trajectory);

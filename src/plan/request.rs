@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::geometry::Sphere;
+use crate::geometry::Obstacle;
 use crate::kinematics::ArmSpec;
 use crate::math::Real;
 use crate::planning::Algorithm;
@@ -66,9 +66,10 @@ pub struct PlanRequest {
     /// Goal (overrides the scenario's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal: Option<Endpoint>,
-    /// Sphere obstacles (override the scenario's); at most 1,000.
+    /// Obstacles (override the scenario's): spheres `{center, radius}` or any `shape`; at most
+    /// 1,000 with `planning_scene`'s, and 100,000 mesh triangles in all.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub obstacles: Option<Vec<Sphere>>,
+    pub obstacles: Option<Vec<Obstacle>>,
     /// `point` (default) or `arm`; a scenario from `arm/` defaults to `arm`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mode: Option<Mode>,
@@ -110,6 +111,11 @@ pub struct PlanRequest {
     /// Refine the optimiser's path towards the shortest collision-free path (default true).
     #[serde(default = "yes")]
     pub refine: bool,
+    /// A MoveIt `PlanningScene` message as JSON (as a scene YAML file converts): its
+    /// `world.collision_objects` (metres) become obstacles after `obstacles`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub planning_scene: Option<serde_json::Value>,
 }
 
 fn default_population() -> usize {
@@ -152,6 +158,7 @@ impl Default for PlanRequest {
             acceleration_scaling: 1.0,
             dt: default_dt(),
             refine: true,
+            planning_scene: None,
         }
     }
 }

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::Mode;
-use crate::geometry::Sphere;
+use crate::geometry::{Obstacle, Sphere};
 use crate::math::Real;
 use crate::motion::Trajectory;
 use crate::planning::Algorithm;
@@ -71,4 +71,8 @@ pub struct PlanResult {
     /// that the result alone can be drawn (`/v1/jobs/{id}/plots/path.svg`).
     #[serde(default)]
     pub obstacles: Vec<Sphere>,
+    /// The other obstacles (boxes, cylinders, capsules, convex shapes, meshes; mm), in request
+    /// order after `obstacles` and the planning scene, for the figure. Absent when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shapes: Vec<Obstacle>,
 }

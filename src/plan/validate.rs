@@ -2,11 +2,11 @@
 //! [`crate::limits`], naming the field at fault (`obstacles[2].radius`, `start.position[1]`).
 
 use super::{Bounds, Endpoint, Mode, PlanError, PlanRequest};
-use crate::geometry::Sphere;
+use crate::geometry::{Obstacle, Solids, Sphere};
 use crate::kinematics::ArmSpec;
 use crate::kinematics::fk::tool_pose;
 use crate::limits::{
-    MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_OBSTACLES, MAX_POPULATION, MAX_WAYPOINTS, MIN_DT,
+    MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_POPULATION, MAX_WAYPOINTS, MIN_DT,
 };
 use crate::math::Real;
 use crate::scenarios;
@@ -33,6 +33,10 @@ pub struct Validated {
     pub obstacles: Vec<Sphere>,
     /// The search box, when the request sets one.
     pub bounds: Option<Bounds>,
+    /// Every non-sphere obstacle (request order: `obstacles`, then the planning scene's).
+    pub solids: Solids,
+    /// Fields of `planning_scene` that were accepted but not used.
+    pub scene_ignored: Vec<String>,
 }
 
 fn finite(field: &str, v: Real) -> Result<(), PlanError> {
@@ -108,24 +112,6 @@ fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec) -> Result<[Real; 3],
     }
 }
 
-fn check_obstacles(obstacles: &[Sphere]) -> Result<(), PlanError> {
-    if obstacles.len() > MAX_OBSTACLES {
-        return Err(PlanError::invalid(
-            "obstacles",
-            format!("at most {MAX_OBSTACLES} spheres, got {}", obstacles.len()),
-        ));
-    }
-    for (i, s) in obstacles.iter().enumerate() {
-        finite_all(&format!("obstacles[{i}].center"), &s.center)?;
-        let field = format!("obstacles[{i}].radius");
-        finite(&field, s.radius)?;
-        if s.radius <= 0.0 {
-            return Err(PlanError::invalid(field, format!("must be positive, got {}", s.radius)));
-        }
-    }
-    Ok(())
-}
-
 fn check_bounds(bounds: &Bounds) -> Result<(), PlanError> {
     finite_all("bounds.min", &bounds.min)?;
     finite_all("bounds.max", &bounds.max)?;
@@ -165,8 +151,12 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         .ok_or_else(|| PlanError::invalid("start", "is required (or give a `scenario`)"))?;
     let goal = pick(&request.goal, scenario.map(|s| &s.goal))
         .ok_or_else(|| PlanError::invalid("goal", "is required (or give a `scenario`)"))?;
-    let obstacles = request.obstacles.clone().or_else(|| scenario.map(|s| s.obstacles.clone())).unwrap_or_default();
-    check_obstacles(&obstacles)?;
+    let obstacles: Vec<Obstacle> = request
+        .obstacles
+        .clone()
+        .or_else(|| scenario.map(|s| s.obstacles.iter().copied().map(Obstacle::from).collect()))
+        .unwrap_or_default();
+    let world = super::obstacles::resolve(&obstacles, request.planning_scene.as_ref())?;
     let clearance = request.clearance;
     if !clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&clearance) {
         return Err(PlanError::invalid(
@@ -184,11 +174,22 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     }
     let start_point = check_endpoint("start", &start, &arm)?;
     let goal_point = check_endpoint("goal", &goal, &arm)?;
-    if let Some((sphere, distance)) = sphere_containing(&start_point, &obstacles, clearance) {
+    if let Some((sphere, distance)) = world.containing(&start_point, clearance) {
         return Err(PlanError::StartInCollision { sphere, link: None, distance });
     }
-    if let Some((sphere, distance)) = sphere_containing(&goal_point, &obstacles, clearance) {
+    if let Some((sphere, distance)) = world.containing(&goal_point, clearance) {
         return Err(PlanError::GoalInCollision { sphere, link: None, distance });
     }
-    Ok(Validated { mode, arm, start, goal, start_point, goal_point, obstacles, bounds: request.bounds })
+    Ok(Validated {
+        mode,
+        arm,
+        start,
+        goal,
+        start_point,
+        goal_point,
+        obstacles: world.spheres,
+        bounds: request.bounds,
+        solids: world.solids,
+        scene_ignored: world.ignored,
+    })
 }

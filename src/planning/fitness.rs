@@ -90,6 +90,9 @@ impl PointProblem {
             for ball in &self.balls {
                 best = best.min(closest(&a, &b, &ball.center).distance() - ball.hit_radius);
             }
+            if !self.solids.is_empty() {
+                best = best.min(self.solids_clearance(&a, &b));
+            }
         }
         best
     }
@@ -102,6 +105,7 @@ impl PointProblem {
             self.balls
                 .iter()
                 .all(|ball| closest(&a, &b, &ball.center).distance_squared >= ball.hit_radius * ball.hit_radius)
+                && (self.solids.is_empty() || !self.solids_hit(&a, &b))
         })
     }
 
@@ -114,6 +118,9 @@ impl PointProblem {
             length += norm(&[b[0] - a[0], b[1] - a[1], b[2] - a[2]]);
             for ball in &self.balls {
                 hit |= closest(&a, &b, &ball.center).distance_squared < ball.hit_radius * ball.hit_radius;
+            }
+            if !self.solids.is_empty() && !hit {
+                hit = self.solids_hit(&a, &b);
             }
         }
         if hit { length + COLLISION_COEFFICIENT * length } else { length }
@@ -133,6 +140,9 @@ impl PointProblem {
                 if q.distance_squared < ball.keep_radius * ball.keep_radius {
                     penalty += ball.penalty(ball.keep_radius - q.distance()).0;
                 }
+            }
+            if !self.solids.is_empty() {
+                penalty += self.solids_penalty(&a, &b, None);
             }
         }
         length + PENALTY_WEIGHT * penalty
@@ -171,6 +181,12 @@ impl PointProblem {
                     add(i, &ga, -PENALTY_WEIGHT * dp);
                     add(i + 1, &gb, -PENALTY_WEIGHT * dp);
                 }
+            }
+            if !self.solids.is_empty() {
+                let (mut ga, mut gb) = ([0.0; 3], [0.0; 3]);
+                penalty += self.solids_penalty(&a, &b, Some((&mut ga, &mut gb)));
+                add(i, &ga, PENALTY_WEIGHT);
+                add(i + 1, &gb, PENALTY_WEIGHT);
             }
         }
         length + PENALTY_WEIGHT * penalty

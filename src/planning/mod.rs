@@ -9,6 +9,7 @@ pub mod bench_stats;
 pub mod bench_table;
 pub mod de;
 pub mod fitness;
+mod fitness_solids;
 pub mod ga;
 pub mod geo;
 pub mod igeo;

@@ -2,8 +2,8 @@
 //! sphere obstacles, its decision vector being the 3n waypoint coordinates (mm).
 
 use super::fitness::Ball;
-use crate::geometry::Sphere;
 use crate::geometry::segment_sphere::P3;
+use crate::geometry::{Solids, Sphere};
 use crate::math::Real;
 
 /// How far the default search box reaches beyond the start, goal and spheres (mm), on top of
@@ -26,18 +26,47 @@ pub struct PointProblem {
     pub(super) waypoints: usize,
     pub(super) lower: Vec<Real>,
     pub(super) upper: Vec<Real>,
+    /// Every non-sphere obstacle (box, cylinder, capsule, convex, mesh); empty for the paper.
+    pub(super) solids: Solids,
 }
 
 impl PointProblem {
     /// A problem with the default search box ([`PointProblem::default_bounds`]). `clearance`
     /// (mm) is added to every radius.
     pub fn new(start: P3, goal: P3, spheres: Vec<Sphere>, clearance: Real, waypoints: usize) -> Self {
-        let (min, max) = Self::default_bounds(&start, &goal, &spheres, clearance);
+        Self::with_solids(start, goal, spheres, Solids::default(), clearance, waypoints)
+    }
+
+    /// As [`PointProblem::new`], among `solids` too; the default box also holds every solid's
+    /// bounding box grown by the clearance.
+    pub fn with_solids(
+        start: P3,
+        goal: P3,
+        spheres: Vec<Sphere>,
+        solids: Solids,
+        clearance: Real,
+        waypoints: usize,
+    ) -> Self {
+        let (mut min, mut max) = Self::default_bounds(&start, &goal, &spheres, clearance);
+        let pad = spheres.iter().map(|s| s.radius + clearance).fold(0.0, Real::max) + DEFAULT_BOUNDS_PADDING;
+        for s in solids.all() {
+            let b = s.aabb();
+            let (lo, hi) = (b.mins.to_array(), b.maxs.to_array());
+            for k in 0..3 {
+                min[k] = min[k].min(lo[k] - clearance - pad);
+                max[k] = max[k].max(hi[k] + clearance + pad);
+            }
+        }
         let balls = spheres.iter().map(|s| Ball::new(s, clearance)).collect();
         let mut problem =
-            Self { start, goal, spheres, balls, clearance, waypoints, lower: Vec::new(), upper: Vec::new() };
+            Self { start, goal, spheres, balls, clearance, waypoints, lower: Vec::new(), upper: Vec::new(), solids };
         problem.set_bounds(min, max);
         problem
+    }
+
+    /// The non-sphere obstacles.
+    pub fn solids(&self) -> &Solids {
+        &self.solids
     }
 
     /// The same problem searched within the box `[min, max]` (mm) instead.
@@ -138,9 +167,18 @@ impl PointProblem {
     /// The index and signed surface distance (mm, negative inside, clearance included) of the
     /// first sphere containing point `p`, if any.
     pub fn point_in_collision(&self, p: &P3) -> Option<(usize, Real)> {
-        self.balls.iter().enumerate().find_map(|(i, b)| {
-            let d = b.point_distance(p) - b.hit_radius;
-            (d < 0.0).then_some((i, d))
-        })
+        self.balls
+            .iter()
+            .enumerate()
+            .find_map(|(i, b)| {
+                let d = b.point_distance(p) - b.hit_radius;
+                (d < 0.0).then_some((self.solids.sphere_index(i), d))
+            })
+            .or_else(|| {
+                self.solids.all().iter().find_map(|s| {
+                    let d = s.point_signed_distance(p) - self.clearance;
+                    (d < 0.0).then_some((s.index, d))
+                })
+            })
     }
 }

@@ -37,6 +37,7 @@ pub fn polyline_length(points: &[P3]) -> Real {
 fn segment_clear(problem: &PointProblem, a: &P3, b: &P3) -> bool {
     let c = problem.clearance();
     problem.spheres().iter().all(|s| closest(a, b, &s.center).distance() > s.radius + c)
+        && (problem.solids().is_empty() || problem.solids_strictly_clear(a, b))
 }
 
 /// True when every segment of `points` is strictly clear of every sphere.

@@ -96,6 +96,7 @@ pub fn plan_result(
         tool_path: None,
         warnings: Vec::new(),
         obstacles: Vec::new(),
+        shapes: Vec::new(),
     }
 }
 
