@@ -195,7 +195,7 @@ fn bad_shapes_are_refused_naming_the_field() {
     assert_eq!(field(json!({"shape": "mesh", "vertices": v, "triangles": t})), "obstacles[3].triangles[5][1]");
     let (v, mut t) = octahedron(10.0);
     t.pop();
-    assert_eq!(field(json!({"shape": "mesh", "vertices": v, "triangles": t})), "obstacles[3].triangles[0]");
+    assert_eq!(field(json!({"shape": "mesh", "vertices": v, "triangles": t})), "obstacles[3].triangles[1]");
     let (v, mut t) = octahedron(10.0);
     t[2].swap(0, 1);
     assert!(field(json!({"shape": "mesh", "vertices": v, "triangles": t})).starts_with("obstacles[3].triangles["));

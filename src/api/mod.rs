@@ -5,6 +5,7 @@
 pub mod arms;
 pub mod auth;
 pub mod benchmarks;
+pub mod collision;
 pub mod error;
 pub mod health;
 pub mod jobs;
@@ -99,6 +100,7 @@ pub fn routes() -> Router<AppState> {
         .merge(benchmarks::router())
         .merge(plots::router())
         .merge(kinematics::router())
+        .merge(collision::router())
         .merge(arms::router())
         .merge(scenarios::router())
         .merge(health::router())

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
 
-use super::{AppState, arms, benchmarks, health, jobs, kinematics, metrics, plan, plots, scenarios, state};
+use super::{AppState, arms, benchmarks, collision, health, jobs, kinematics, metrics, plan, plots, scenarios, state};
 use crate::limits;
 
 struct BearerToken;
@@ -37,7 +37,7 @@ impl Modify for BearerToken {
     paths(
         plan::plan, plan::batch,
         jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, benchmarks::submit, plots::figure,
-        kinematics::fk, kinematics::ik, kinematics::workspace,
+        kinematics::fk, kinematics::ik, kinematics::workspace, collision::collision,
         arms::default_arm, scenarios::list, scenarios::get_one,
         health::healthz, health::readyz, metrics::metrics, openapi_json,
     ),
@@ -130,6 +130,14 @@ fn add_limits(doc: &mut Value) {
         "details",
         json!({ "description": "The numbers, machine-readable (any JSON value)." }),
     );
+    set(
+        doc,
+        "/components/schemas/CollisionRequest/properties/configurations",
+        "maxItems",
+        json!(collision::MAX_CONFIGURATIONS),
+    );
+    set(doc, "/components/schemas/CollisionRequest/properties/configurations", "minItems", json!(1));
+    set(doc, "/components/schemas/CollisionRequest/properties/obstacles", "maxItems", json!(limits::MAX_OBSTACLES));
     set(doc, "/components/schemas/Sphere/properties/radius", "exclusiveMinimum", json!(0));
     set(doc, "/components/schemas/Sphere/properties/radius", "maximum", json!(limits::MAX_COORDINATE_MM));
     let mut text = String::from("\n\n## Limits\n\n| limit | value | bounds |\n| --- | --- | --- |\n");

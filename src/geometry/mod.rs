@@ -11,6 +11,7 @@ pub mod segment_sphere;
 pub mod solid;
 pub mod solids;
 pub mod sphere;
+pub mod wireframe;
 
 pub use error::GeometryError;
 pub use obstacle::{Obstacle, ShapeKind};

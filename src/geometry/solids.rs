@@ -21,6 +21,7 @@ struct Inner {
     bvh: Option<Bvh>,
     sphere_index: Vec<usize>,
     specs: Vec<Obstacle>,
+    ids: Vec<Option<String>>,
 }
 
 /// The solids of a request (cheap to clone), plus where each sphere sat in its obstacle list.
@@ -50,6 +51,7 @@ impl Split {
         let mut sphere_index = Vec::new();
         let mut solids = Vec::new();
         let mut specs = Vec::new();
+        let ids = obstacles.iter().map(|(_, o)| o.id.clone()).collect();
         for (i, (field, o)) in obstacles.iter().enumerate() {
             match o.build(field, i, max)? {
                 Built::Sphere(s) => {
@@ -64,7 +66,7 @@ impl Split {
         }
         let bvh = (solids.len() >= BVH_THRESHOLD)
             .then(|| Bvh::from_iter(BvhBuildStrategy::Binned, solids.iter().enumerate().map(|(i, s)| (i, s.aabb()))));
-        Ok(Self { spheres, solids: Solids(Arc::new(Inner { solids, bvh, sphere_index, specs })) })
+        Ok(Self { spheres, solids: Solids(Arc::new(Inner { solids, bvh, sphere_index, specs, ids })) })
     }
 }
 
@@ -87,6 +89,11 @@ impl Solids {
     /// The obstacles the solids were built from, in request order.
     pub fn specs(&self) -> &[Obstacle] {
         &self.0.specs
+    }
+
+    /// The `id` of obstacle `index` (request order), when it has one.
+    pub fn id(&self, index: usize) -> Option<&str> {
+        self.0.ids.get(index).and_then(|i| i.as_deref())
     }
 
     /// Request index of sphere `i` of the split (the identity when every obstacle is a sphere).

@@ -11,6 +11,7 @@ use super::PlotError;
 use super::projection::View;
 use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
 use crate::geometry::Sphere;
+use crate::geometry::obstacle::Built;
 use crate::plan::{Mode, PathReport, PlanResult};
 
 /// Figure size (px).
@@ -126,7 +127,8 @@ pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotE
         End { at: start, toward: path.get(1).copied().unwrap_or(goal), color: style::START, name: "start" },
         End { at: goal, toward: path.iter().rev().nth(1).copied().unwrap_or(start), color: style::GOAL, name: "goal" },
     ];
-    let title = title(result, spheres.len());
+    let title = title(result, spheres.len() + result.shapes.len());
+    let wires = wires(result);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -134,16 +136,40 @@ pub fn path_svg(result: &PlanResult, spheres: &[Sphere]) -> Result<String, PlotE
         let body = root.titled(&title, style::bold(CAPTION))?;
         let (grid, legend) = body.split_vertically(body.dim_in_pixel().1 - LEGEND_H);
         for (panel, view) in grid.split_evenly((2, 2)).iter().zip(View::ALL) {
-            draw_panel(panel, view, &series, spheres, &ends)?;
+            draw_panel(panel, view, &series, spheres, &wires, &ends)?;
         }
         let mut entries: Vec<(Swatch, String)> = series.iter().map(|s| (swatch(s), s.name.clone())).collect();
         entries.push((Swatch::Disc(style::START), "start".to_owned()));
         entries.push((Swatch::Disc(style::GOAL), "goal".to_owned()));
         entries.push((Swatch::Sphere, "sphere (numbered)".to_owned()));
+        if !wires.is_empty() {
+            entries.push((Swatch::Line(style::GREY, 1), "box, cylinder, capsule, convex, mesh (numbered)".to_owned()));
+        }
         style::legend_strip(&legend, &entries)?;
         root.present()?;
     }
     Ok(svg)
+}
+
+/// One drawn solid: its number in the figure (after the spheres), its id and wireframe (mm).
+struct Wire {
+    number: usize,
+    id: Option<String>,
+    lines: Vec<Vec<[f64; 3]>>,
+}
+
+/// The wireframes of `result.shapes`, numbered after the spheres.
+fn wires(result: &PlanResult) -> Vec<Wire> {
+    let first = result.obstacles.len();
+    result
+        .shapes
+        .iter()
+        .enumerate()
+        .filter_map(|(k, o)| match o.build("shape", first + k, crate::limits::MAX_COORDINATE_MM) {
+            Ok(Built::Solid(s)) => Some(Wire { number: first + k + 1, id: o.id.clone(), lines: s.wireframe() }),
+            _ => None,
+        })
+        .collect()
 }
 
 /// The legend swatch of `s`.
@@ -153,9 +179,20 @@ fn swatch(s: &Series) -> Swatch {
 
 /// Panel ranges (mm) that hold every sphere and point with equal scale on both axes, for a plot
 /// area of `pixels` (width, height).
-fn equal_scale_ranges(view: View, series: &[Series], spheres: &[Sphere], pixels: (u32, u32)) -> [(f64, f64); 2] {
+fn equal_scale_ranges(
+    view: View,
+    series: &[Series],
+    spheres: &[Sphere],
+    wires: &[Wire],
+    pixels: (u32, u32),
+) -> [(f64, f64); 2] {
     let mut us = Vec::new();
     let mut vs = Vec::new();
+    for p in wires.iter().flat_map(|w| w.lines.iter().flatten()) {
+        let (u, v) = view.project(*p);
+        us.push(u);
+        vs.push(v);
+    }
     for p in series.iter().flat_map(|s| s.points.iter()) {
         let (u, v) = view.project(*p);
         us.push(u);
@@ -188,6 +225,7 @@ fn draw_panel<DB: DrawingBackend>(
     view: View,
     series: &[Series],
     spheres: &[Sphere],
+    wires: &[Wire],
     ends: &[End; 2],
 ) -> Result<(), PlotError>
 where
@@ -196,7 +234,7 @@ where
     let area = panel.titled(view.caption(), style::bold(AXIS))?;
     let (w, h) = area.dim_in_pixel();
     let plot_px = (w.saturating_sub(2 * MARGIN + Y_LABELS), h.saturating_sub(2 * MARGIN + X_LABELS));
-    let [(u0, u1), (v0, v1)] = equal_scale_ranges(view, series, spheres, plot_px);
+    let [(u0, u1), (v0, v1)] = equal_scale_ranges(view, series, spheres, wires, plot_px);
     let mut chart = ChartBuilder::on(&area)
         .margin(MARGIN)
         .x_label_area_size(X_LABELS)
@@ -229,6 +267,21 @@ where
         chart.draw_series(std::iter::once(PathElement::new(ring, style::GREY.stroke_width(1))))?;
         let number = style::font(LABEL).color(&style::GREY).pos(Pos::new(HPos::Center, VPos::Center));
         chart.draw_series(std::iter::once(Text::new(format!("{}", k + 1), (cu, cv), number)))?;
+    }
+    for w in wires {
+        for line in &w.lines {
+            let pts: Vec<(f64, f64)> = line.iter().map(|&p| view.project(p)).collect();
+            chart.draw_series(std::iter::once(PathElement::new(pts, style::GREY.stroke_width(1))))?;
+        }
+        let all: Vec<(f64, f64)> = w.lines.iter().flatten().map(|&p| view.project(p)).collect();
+        let n = all.len().max(1) as f64;
+        let centre = (all.iter().map(|p| p.0).sum::<f64>() / n, all.iter().map(|p| p.1).sum::<f64>() / n);
+        let label = match &w.id {
+            Some(id) => format!("{} {id}", w.number),
+            None => format!("{}", w.number),
+        };
+        let number = style::font(LABEL).color(&style::GREY).pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new(label, centre, number)))?;
     }
     for s in series {
         let pts: Vec<(f64, f64)> = s.points.iter().map(|&p| view.project(p)).collect();
