@@ -1,11 +1,14 @@
 //! Every MotionBenchMaker scene (`../shared/benchmarks/mbm-ur5/*/scene*.yaml`), converted from
 //! YAML to JSON and sent whole as `planning_scene`, plans as the same obstacles sent natively in
 //! mm. The native obstacles are converted here, independently (nalgebra quaternions, MoveIt's
-//! rule that primitive poses are relative to the object's pose, metres × 1000).
+//! rule that primitive poses are relative to the object's pose, metres × 1000): Eyrie's
+//! conversion must equal them to 1e-9 mm, both must be judged alike (plan or the same error),
+//! and the converted obstacles sent natively must plan bit for bit as the scene.
 
 use std::path::PathBuf;
 
 use eyrie::geometry::{Obstacle, Pose, ShapeKind};
+use eyrie::plan::validate::validate;
 use eyrie::plan::{Endpoint, PlanRequest, execute};
 use eyrie::planning::RunControl;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -116,14 +119,16 @@ fn every_mbm_scene_plans_as_its_obstacles_sent_natively() {
         assert!(!obstacles.is_empty(), "{file:?}");
         let from_scene = PlanRequest { planning_scene: Some(scene), ..request(i as u64) };
         let from_native = PlanRequest { obstacles: Some(obstacles.clone()), ..request(i as u64) };
-        let a = execute(&from_scene, &mut RunControl::none());
-        let b = execute(&from_native, &mut RunControl::none());
-        match (a, b) {
-            (Ok(a), Ok(b)) => {
-                planned += 1;
-                assert_eq!(a.shapes.len(), obstacles.len());
-                for (x, y) in a.shapes.iter().zip(&obstacles) {
-                    assert_eq!((&x.id, x.shape), (&y.id, y.shape), "{file:?}");
+        // Judged alike: both valid, or refused with the same code (an endpoint inside an object).
+        let (va, vb) = (validate(&from_scene), validate(&from_native));
+        match (&va, &vb) {
+            (Ok(x), Ok(y)) => {
+                assert_eq!(x.solids.specs().len(), obstacles.len(), "{file:?}");
+                for (x, y) in x.solids.specs().iter().zip(&y.solids.specs().to_vec()) {
+                    assert_eq!(
+                        (&x.id, x.shape, x.size, x.radius, x.length),
+                        (&y.id, y.shape, y.size, y.radius, y.length)
+                    );
                     let (px, py) = (x.pose.unwrap(), y.pose.unwrap());
                     for k in 0..3 {
                         assert!((px.position[k] - py.position[k]).abs() < 1e-9, "{file:?}: {px:?} vs {py:?}");
@@ -132,16 +137,37 @@ fn every_mbm_scene_plans_as_its_obstacles_sent_natively() {
                     let dq_neg: f64 = (0..4).map(|k| (px.quaternion[k] + py.quaternion[k]).abs()).sum();
                     assert!(dq.min(dq_neg) < 1e-12, "{file:?}: {px:?} vs {py:?}");
                 }
-                assert_eq!(a.path.collision_free, b.path.collision_free, "{file:?}");
-                assert!((a.fitness - b.fitness).abs() <= 1e-6 * b.fitness, "{file:?}: {} vs {}", a.fitness, b.fitness);
-                assert!((a.path.length - b.path.length).abs() <= 1e-6 * b.path.length, "{file:?}");
+            }
+            (Err(x), Err(y)) => assert_eq!(x.code(), y.code(), "{file:?}"),
+            _ => panic!("{file:?}: scene {va:?}, native {vb:?}"),
+        }
+        // The obstacles as converted, sent natively in mm, plan bit for bit as the scene does.
+        // (The independent values above differ from them in the last bits, and one bit may send
+        // the optimiser down another branch, so they are compared as geometry, not as plans.)
+        let a = execute(&from_scene, &mut RunControl::none());
+        let converted: Vec<Obstacle> = match &va {
+            Ok(v) => v.solids.specs().to_vec(),
+            Err(_) => obstacles.clone(),
+        };
+        let echoed = PlanRequest { obstacles: Some(converted), ..request(i as u64) };
+        let c = execute(&echoed, &mut RunControl::none());
+        match (a, c) {
+            (Ok(a), Ok(c)) => {
+                planned += 1;
                 assert!(a.warnings.iter().any(|w| w.code == "PLANNING_SCENE_FIELDS_IGNORED"));
+                assert_eq!(a.fitness.to_bits(), c.fitness.to_bits(), "{file:?}");
+                assert_eq!(a.path, c.path, "{file:?}");
+                assert_eq!(a.optimizer_path, c.optimizer_path, "{file:?}");
+                assert_eq!(a.shapes, c.shapes, "{file:?}");
             }
-            (Err(a), Err(b)) => {
+            (Err(a), Err(c)) => {
                 refused += 1;
-                assert_eq!(a.code(), b.code(), "{file:?}");
+                assert_eq!(a.code(), c.code(), "{file:?}");
+                if va.is_ok() {
+                    assert_eq!(a, c, "{file:?}");
+                }
             }
-            (a, b) => panic!("{file:?}: scene gave {a:?}, native gave {b:?}"),
+            (a, c) => panic!("{file:?}: scene gave {a:?}, native gave {c:?}"),
         }
     }
     eprintln!("{planned} planned alike, {refused} refused alike");
