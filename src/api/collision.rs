@@ -119,7 +119,7 @@ pub fn check(request: &CollisionRequest) -> Result<CollisionResponse, PlanError>
     let world = resolve(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref())?;
     let model = CollisionModel::new(&arm, &world.spheres, request.clearance).with_solids(world.solids.clone());
     let results = request.configurations.iter().map(|q| verdict(&world, model.closest_contact(q))).collect();
-    Ok(CollisionResponse { results, ignored: world.ignored.clone() })
+    Ok(CollisionResponse { results, ignored: world.ignored })
 }
 
 /// Checks joint configurations of an arm against obstacles and/or a MoveIt planning scene.
