@@ -34,3 +34,5 @@ pub const MAX_IK_SOLUTIONS: usize = 512;
 pub const MIN_JOINT_VELOCITY: f64 = 1e-6;
 /// Smallest scaled joint acceleration limit (`max_acceleration` × `acceleration_scaling`, rad/s²).
 pub const MIN_JOINT_ACCELERATION: f64 = 1e-6;
+/// Most mesh triangles in one request, over every mesh obstacle.
+pub const MAX_TRIANGLES: usize = 100_000;

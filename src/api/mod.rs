@@ -5,6 +5,7 @@
 pub mod arms;
 pub mod auth;
 pub mod benchmarks;
+pub mod collision;
 pub mod error;
 pub mod exports;
 pub mod health;
@@ -103,6 +104,7 @@ pub fn routes() -> Router<AppState> {
         .merge(plots::router())
         .merge(exports::router())
         .merge(kinematics::router())
+        .merge(collision::router())
         .merge(arms::router())
         .merge(scenarios::router())
         .merge(health::router())

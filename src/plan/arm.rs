@@ -69,7 +69,7 @@ pub fn plan_arm_mode(
     deadline: Option<Instant>,
 ) -> Result<PlanResult, PlanError> {
     let arm = arm_for(request, valid);
-    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance);
+    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(&arm, q));
     let start = resolve_joints(&arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(&arm, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(&arm, &start)))?;
@@ -123,5 +123,6 @@ pub fn plan_arm_mode(
         obstacles: valid.obstacles.clone(),
         jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
         refine_evaluations: 0,
+        shapes: Vec::new(),
     })
 }

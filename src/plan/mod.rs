@@ -6,6 +6,7 @@ pub mod error;
 pub mod execute;
 pub mod limits;
 pub mod motion_step;
+pub mod obstacles;
 pub mod request;
 pub mod result;
 pub mod size;
