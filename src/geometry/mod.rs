@@ -10,6 +10,7 @@ pub mod scene;
 pub mod segment_sphere;
 pub mod solid;
 pub mod solids;
+mod solids_serde;
 pub mod sphere;
 pub mod wireframe;
 

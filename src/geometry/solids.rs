@@ -64,13 +64,34 @@ impl Split {
                 }
             }
         }
-        let bvh = (solids.len() >= BVH_THRESHOLD)
-            .then(|| Bvh::from_iter(BvhBuildStrategy::Binned, solids.iter().enumerate().map(|(i, s)| (i, s.aabb()))));
-        Ok(Self { spheres, solids: Solids(Arc::new(Inner { solids, bvh, sphere_index, specs, ids })) })
+        Ok(Self { spheres, solids: Solids::from_parts(solids, sphere_index, specs, ids) })
     }
 }
 
 impl Solids {
+    /// Solids built from their specs (`specs[k]` made `solids[k]`), with the BVH when there
+    /// are [`BVH_THRESHOLD`] or more; `sphere_index` and `ids` as in [`Split::build`].
+    pub(crate) fn from_parts(
+        solids: Vec<Solid>,
+        sphere_index: Vec<usize>,
+        specs: Vec<Obstacle>,
+        ids: Vec<Option<String>>,
+    ) -> Self {
+        let bvh = (solids.len() >= BVH_THRESHOLD)
+            .then(|| Bvh::from_iter(BvhBuildStrategy::Binned, solids.iter().enumerate().map(|(i, s)| (i, s.aabb()))));
+        Solids(Arc::new(Inner { solids, bvh, sphere_index, specs, ids }))
+    }
+
+    /// Request index of every sphere of the split, in order.
+    pub(crate) fn sphere_indices(&self) -> &[usize] {
+        &self.0.sphere_index
+    }
+
+    /// Every obstacle's `id` (request order).
+    pub(crate) fn ids(&self) -> &[Option<String>] {
+        &self.0.ids
+    }
+
     /// True when queries go through the BVH.
     pub fn has_bvh(&self) -> bool {
         self.0.bvh.is_some()
