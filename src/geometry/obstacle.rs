@@ -103,6 +103,28 @@ fn points(field: &str, v: &[[Real; 3]], max: Real) -> Result<(), GeometryError> 
     Ok(())
 }
 
+/// True when the points span a solid: some four of them bound a tetrahedron of volume above
+/// 1e-9 of their extent cubed (p0, the farthest from it, the farthest from that line, then any).
+fn spans_3d(v: &[[Real; 3]]) -> bool {
+    let sub = |a: &[Real; 3], b: &[Real; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross =
+        |a: [Real; 3], b: [Real; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let dot = |a: [Real; 3], b: [Real; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let Some(p0) = v.first() else { return false };
+    let far = |f: &dyn Fn(&[Real; 3]) -> Real| v.iter().max_by(|a, b| f(a).total_cmp(&f(b)));
+    let Some(p1) = far(&|p| dot(sub(p, p0), sub(p, p0))) else { return false };
+    let e = sub(p1, p0);
+    let scale = dot(e, e).sqrt();
+    let Some(p2) = far(&|p| {
+        let c = cross(e, sub(p, p0));
+        dot(c, c)
+    }) else {
+        return false;
+    };
+    let n = cross(e, sub(p2, p0));
+    v.iter().any(|p| dot(n, sub(p, p0)).abs() > 1e-9 * scale * scale * scale)
+}
+
 impl Obstacle {
     /// The shape, `sphere` when absent.
     pub fn kind(&self) -> ShapeKind {
@@ -179,6 +201,12 @@ impl Obstacle {
                     .clone()
                     .ok_or_else(|| GeometryError::invalid(format!("{field}.vertices"), "is required"))?;
                 points(&format!("{field}.vertices"), &vertices, max)?;
+                if !spans_3d(&vertices) {
+                    return Err(GeometryError::invalid(
+                        format!("{field}.vertices"),
+                        "the points have no 3-D convex hull (fewer than 4 points, or all in one plane)",
+                    ));
+                }
                 SolidKind::Convex { vertices }
             }
             ShapeKind::Mesh => {
