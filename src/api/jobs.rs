@@ -73,9 +73,10 @@ pub async fn submit(
     // A job runs at most the server's maximum deadline (counted from when it starts), so no
     // request can hold a worker without bound.
     request.deadline_ms = Some(state.config.deadline_ms(request.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
+    request.arm = state.arms.resolve(request.arm.take());
     validate(&request)?;
     let metrics = state.metrics.clone();
-    let view = JobView { arm: request.arm.clone(), ..JobView::queued(JobKind::Plan) };
+    let view = JobView { arm: request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh), ..JobView::queued(JobKind::Plan) };
     let work: JobWork = Box::new(move |ctx| {
         let mut observer = |p: &Progress| ctx.report(p);
         let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));

@@ -13,8 +13,9 @@ use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
 use crate::kinematics::fk::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
+use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::{
-    ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
+    ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
 };
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
@@ -29,9 +30,9 @@ fn invalid(e: KinematicsError) -> ApiError {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"joints": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}))]
 pub struct FkRequest {
-    /// The arm; the paper's Table 1 arm when absent.
+    /// The arm (D-H, URDF, or a built-in or registered name); the paper's Table 1 arm when absent.
     #[serde(default)]
-    pub arm: Option<ArmSpec>,
+    pub arm: Option<ArmInput>,
     /// Joint angles (rad), one per joint, within the joint limits.
     pub joints: Vec<Real>,
 }
@@ -92,9 +93,17 @@ pub struct FkResponse {
         (status = 413, description = "Body over the limit", body = ErrorBody),
         (status = 415, description = "Not `application/json`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody)))]
-pub async fn fk(ApiJson(request): ApiJson<FkRequest>) -> Result<Json<FkResponse>, ApiError> {
-    let arm = request.arm.unwrap_or_default();
-    arm.validate("arm").map_err(invalid)?;
+pub async fn fk(State(state): State<AppState>, ApiJson(request): ApiJson<FkRequest>) -> Result<Json<FkResponse>, ApiError> {
+    let arm = match state.arms.resolve(request.arm) {
+        Some(ArmInput::Urdf(urdf)) => {
+            let robot = state.on_pool(move || urdf.build()).await?.map_err(invalid)?;
+            robot.validate_joints("joints", &request.joints).map_err(invalid)?;
+            let (frames, flange) = robot.chain.frames(&request.joints);
+            let frames = frames.iter().map(FramePose::from).collect();
+            return Ok(Json(FkResponse { pose: Pose::of(&flange.isometry()), frames }));
+        }
+        other => planning_arm(other.as_ref()).map_err(invalid)?,
+    };
     arm.validate_joints("joints", &request.joints).map_err(invalid)?;
     let pose = Pose::of(&tool_pose(&arm, &request.joints));
     let frames = joint_frames(&arm, &request.joints).iter().map(FramePose::from).collect();
@@ -160,9 +169,10 @@ impl PoseInput {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"pose": {"position": [0.0, -174.0, 530.0], "quaternion": [std::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f64::consts::FRAC_1_SQRT_2]}}))]
 pub struct IkRequest {
-    /// The arm; the paper's Table 1 arm when absent.
+    /// The arm (D-H, URDF, or a built-in or registered name); the paper's Table 1 arm when
+    /// absent. A URDF arm is solved numerically for its flange (the tip link).
     #[serde(default)]
-    pub arm: Option<ArmSpec>,
+    pub arm: Option<ArmInput>,
     /// The tool pose to reach.
     pub pose: PoseInput,
     /// Joint angles (rad) that order the solutions (nearest first) and start the numeric search.
@@ -194,10 +204,20 @@ pub async fn ik(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<IkRequest>,
 ) -> Result<Json<IkResult>, ApiError> {
-    let arm = request.arm.unwrap_or_default();
-    arm.validate("arm").map_err(invalid)?;
     let target = request.pose.isometry()?;
     let (seed, method, variants) = (request.seed, request.method, request.variants);
+    let arm = match state.arms.resolve(request.arm) {
+        Some(ArmInput::Urdf(urdf)) => {
+            let result = state
+                .on_pool(move || {
+                    let robot = urdf.build()?;
+                    crate::kinematics::ik_robot::solve_robot(&robot, &target, seed.as_deref(), method)
+                })
+                .await?;
+            return ik_answer(result.map_err(invalid)?);
+        }
+        other => planning_arm(other.as_ref()).map_err(invalid)?,
+    };
     let result = state
         .on_pool(move || {
             let mut result = crate::kinematics::solve(&arm, &target, seed.as_deref(), method)?;
@@ -207,7 +227,10 @@ pub async fn ik(
             Ok::<_, crate::kinematics::KinematicsError>(result)
         })
         .await?;
-    let result = result.map_err(invalid)?;
+    ik_answer(result.map_err(invalid)?)
+}
+
+fn ik_answer(result: IkResult) -> Result<Json<IkResult>, ApiError> {
     if let (true, Some(why)) = (result.solutions.is_empty(), &result.unreachable) {
         return Err(ApiError::from(PlanError::NoIkSolution {
             endpoint: "pose",

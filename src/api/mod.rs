@@ -2,6 +2,7 @@
 //! under the tower-http layers (request id, tracing, metrics, error shape, CORS, compression,
 //! timeout, body limit, bearer token).
 
+pub mod arm_store;
 pub mod arms;
 pub mod auth;
 pub mod benchmarks;

@@ -39,6 +39,7 @@ impl Modify for BearerToken {
         jobs::submit, jobs::list, jobs::get_job, jobs::cancel, jobs::events, benchmarks::submit, plots::figure,
         kinematics::fk, kinematics::ik, kinematics::workspace,
         arms::default_arm, scenarios::list, scenarios::get_one,
+        arms::list, arms::get_one, arms::put, arms::delete,
         health::healthz, health::readyz, metrics::metrics, openapi_json,
     ),
     components(schemas(crate::error_code::ErrorCode, crate::jobs::ErrorDetail, super::ErrorBody, crate::jobs::JobView)),
@@ -48,6 +49,7 @@ impl Modify for BearerToken {
         (name = "jobs", description = "Planning as jobs: progress, events, cancel"),
         (name = "kinematics", description = "Forward and inverse kinematics, workspace"),
         (name = "scenarios", description = "Built-in presets"),
+        (name = "arms", description = "Built-in and registered arms: D-H or URDF"),
         (name = "operations", description = "Health, readiness, metrics, this document")),
 )]
 pub struct ApiDoc;

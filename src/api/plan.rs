@@ -100,8 +100,9 @@ pub async fn plan_on_pool(
         (status = 504, description = "`TIMED_OUT`: the deadline passed", body = ErrorBody)))]
 pub async fn plan(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<PlanRequest>,
+    ApiJson(mut request): ApiJson<PlanRequest>,
 ) -> Result<Json<PlanResult>, ApiError> {
+    request.arm = state.arms.resolve(request.arm.take());
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
     plan_on_pool(&state, request, deadline_ms).await.map(Json)
 }
@@ -147,7 +148,8 @@ pub struct BatchResponse {
 }
 
 async fn batch_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<PlanResult, ApiError> {
-    let request: PlanRequest = from_value(value, &format!("requests[{index}]"))?;
+    let mut request: PlanRequest = from_value(value, &format!("requests[{index}]"))?;
+    request.arm = state.arms.resolve(request.arm.take());
     let deadline_ms = state.config.deadline_ms(request.deadline_ms).map_err(|mut e| {
         e.detail.field = Some(format!("requests[{index}].deadline_ms"));
         e

@@ -92,6 +92,8 @@ pub struct AppState {
     /// Request and planning counters.
     pub metrics: Arc<Metrics>,
     shutdown: Arc<watch::Sender<bool>>,
+    /// Arms registered with `PUT /v1/arms/{name}`.
+    pub arms: Arc<super::arm_store::ArmStore>,
 }
 
 impl AppState {
@@ -109,6 +111,7 @@ impl AppState {
             jobs: Arc::new(JobRunner::new(store, pool)),
             metrics: Arc::new(Metrics::default()),
             shutdown: Arc::new(watch::channel(false).0),
+            arms: Arc::new(super::arm_store::ArmStore::default()),
         }
     }
 

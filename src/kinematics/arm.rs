@@ -91,6 +91,13 @@ pub struct ArmSpec {
     /// Fixed flange-to-tool transform; identity when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<ToolTransform>,
+    /// Capsule radius per link (mm), one per joint: the capsules moved by joint i use entry i
+    /// (the tool's capsule the last); `link_radius` for every link when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_radii: Option<Vec<Real>>,
+    /// Joint names, one per joint (the trajectory's `joint_names`); `joint_1` … by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_names: Option<Vec<String>>,
 }
 
 fn default_name() -> String {
@@ -130,6 +137,8 @@ impl ArmSpec {
             max_acceleration: vec![10.0; 6],
             link_radius: 30.0,
             tool: None,
+            link_radii: None,
+            joint_names: None,
         }
     }
 
@@ -138,9 +147,17 @@ impl ArmSpec {
         self.dh.len()
     }
 
-    /// Joint names, `joint_1` … `joint_n`.
+    /// Joint names: `joint_names` when given, else `joint_1` … `joint_n`.
     pub fn joint_names(&self) -> Vec<String> {
-        (1..=self.dof()).map(|i| format!("joint_{i}")).collect()
+        match &self.joint_names {
+            Some(names) => names.clone(),
+            None => (1..=self.dof()).map(|i| format!("joint_{i}")).collect(),
+        }
+    }
+
+    /// Capsule radius (mm) of the link moved by joint `i` (0-based).
+    pub fn capsule_radius(&self, i: usize) -> Real {
+        self.link_radii.as_ref().and_then(|r| r.get(i).copied()).unwrap_or(self.link_radius)
     }
 
     /// The tool transform, identity when none is set.
@@ -190,6 +207,28 @@ impl ArmSpec {
                 format!("{prefix}.link_radius"),
                 format!("must be between 0 and {MAX_LENGTH_MM} mm, got {}", self.link_radius),
             ));
+        }
+        if let Some(radii) = &self.link_radii {
+            same_len(&format!("{prefix}.link_radii"), radii.len(), n)?;
+            for (i, &r) in radii.iter().enumerate() {
+                if !r.is_finite() || !(0.0..=MAX_LENGTH_MM).contains(&r) {
+                    return Err(KinematicsError::field(
+                        format!("{prefix}.link_radii[{i}]"),
+                        format!("must be between 0 and {MAX_LENGTH_MM} mm, got {r}"),
+                    ));
+                }
+            }
+        }
+        if let Some(names) = &self.joint_names {
+            same_len(&format!("{prefix}.joint_names"), names.len(), n)?;
+            for (i, name) in names.iter().enumerate() {
+                if name.is_empty() || name.len() > 64 || names[..i].contains(name) {
+                    return Err(KinematicsError::field(
+                        format!("{prefix}.joint_names[{i}]"),
+                        "must be a unique, non-empty name of at most 64 bytes",
+                    ));
+                }
+            }
         }
         if let Some(tool) = &self.tool {
             for (k, &p) in tool.position.iter().enumerate() {

@@ -16,6 +16,7 @@ use rand::{RngExt, SeedableRng};
 use serde_json::json;
 
 use super::arm::{ArmSpec, JointLimit, MAX_JOINTS};
+use super::chain::KinematicChain;
 use super::fk::{DhChain, Frame};
 use super::ik_types::{IkSolution, Unreachable, UnreachableCode};
 use super::jacobian::{JacobianColumn, columns_into};
@@ -73,13 +74,51 @@ pub struct NumericOutcome {
 /// A prepared numerical solver for one arm.
 #[derive(Debug, Clone)]
 pub struct NumericIk {
-    chain: DhChain,
+    chain: IkChain,
     limits: Vec<JointLimit>,
     tool_inverse: Frame,
     /// Position errors are divided by this (mm) so that they weigh like rotations (rad).
     length_scale: Real,
     /// Link-sum bound on the flange's distance from the base (mm).
     flange_reach: Real,
+}
+
+/// The chain the solver differentiates: the fast D-H product, or the general chain.
+#[derive(Debug, Clone)]
+enum IkChain {
+    Dh(DhChain),
+    General(KinematicChain),
+}
+
+impl IkChain {
+    fn dof(&self) -> usize {
+        match self {
+            Self::Dh(c) => c.dof(),
+            Self::General(c) => c.dof(),
+        }
+    }
+
+    #[inline]
+    fn frames_into(&self, q: &[Real], out: &mut [Frame]) -> Frame {
+        match self {
+            Self::Dh(c) => c.frames_into(q, out),
+            Self::General(c) => c.frames_into(q, out),
+        }
+    }
+
+    #[inline]
+    fn columns(&self, frames: &[Frame], p: &crate::math::Vec3, out: &mut [JacobianColumn]) {
+        match self {
+            Self::Dh(c) => columns_into(c.convention(), frames, p, out),
+            Self::General(c) => {
+                for ((col, f), j) in out.iter_mut().zip(&frames[1..]).zip(&c.joints) {
+                    let a = f.rotation * j.axis;
+                    let v = a.cross(&(p - f.origin));
+                    *col = [v.x, v.y, v.z, a.x, a.y, a.z];
+                }
+            }
+        }
+    }
 }
 
 /// State of one attempt.
@@ -95,9 +134,22 @@ impl NumericIk {
     pub fn new(arm: &ArmSpec) -> Self {
         let flange_reach: Real = arm.dh.iter().map(|r| r.a.abs() + r.d.abs()).sum();
         Self {
-            chain: DhChain::new(arm),
+            chain: IkChain::Dh(DhChain::new(arm)),
             limits: arm.joint_limits.clone(),
             tool_inverse: Frame::from_isometry(&arm.tool_isometry()).inverse(),
+            length_scale: flange_reach.max(1.0),
+            flange_reach,
+        }
+    }
+
+    /// The solver for a general chain (1-12 joints) with its joint limits; the tool is the flange.
+    pub fn for_chain(chain: &KinematicChain, limits: &[JointLimit]) -> Self {
+        let flange_reach: Real =
+            chain.joints.iter().map(|j| j.origin.origin.norm()).sum::<Real>() + chain.tip.origin.norm();
+        Self {
+            chain: IkChain::General(chain.clone()),
+            limits: limits.to_vec(),
+            tool_inverse: Frame::identity(),
             length_scale: flange_reach.max(1.0),
             flange_reach,
         }
@@ -174,7 +226,7 @@ impl NumericIk {
                 return (cur.q, it, errors);
             }
             let flange = &cur.frames[n];
-            columns_into(self.chain.convention(), &cur.frames[..=n], &flange.origin, &mut cols[..n]);
+            self.chain.columns(&cur.frames[..=n], &flange.origin, &mut cols[..n]);
             let mut next = cur.q;
             if !self.step(&cols[..n], &cur.error, cur.cost + mu, &mut next[..n]) {
                 mu *= 10.0;

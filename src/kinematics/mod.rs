@@ -6,19 +6,34 @@
 //! verdict with distance and reach).
 
 pub mod arm;
+pub mod arm_input;
+pub mod builtin;
+pub mod chain;
 pub mod error;
 pub mod fk;
 pub mod ik;
 pub mod ik_analytic;
 pub mod ik_numeric;
+pub mod ik_robot;
 pub mod ik_types;
 pub mod jacobian;
 pub mod joint_wrap;
 pub mod pose_error;
 pub mod reach;
+pub mod robot;
+pub mod robot_dh;
+pub mod robot_urdf;
+pub mod srdf;
+pub mod stl;
 pub mod ur_geometry;
+pub mod urdf;
 pub mod workspace;
 
+pub use arm_input::{ArmInput, UrdfArm};
+pub use builtin::builtin;
+pub use fk::Frame;
+pub use chain::{ChainJoint, KinematicChain};
+pub use robot::{PlacedShape, RobotLink, RobotModel, SelfContact};
 pub use arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use error::KinematicsError;
 pub use fk::{flange_pose, joint_frames, link_polyline, tool_pose};

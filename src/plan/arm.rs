@@ -7,7 +7,7 @@ use serde_json::json;
 
 use super::validate::Validated;
 use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
-use crate::kinematics::ArmSpec;
+use crate::kinematics::{ArmSpec, RobotModel};
 use crate::math::Real;
 use crate::motion::arm_plan::{ArmSettings, plan_arm};
 use crate::motion::collision::CollisionModel;
@@ -60,6 +60,18 @@ fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
     arm
 }
 
+/// Refuses a start or goal in which the arm's link capsules overlap (pairs of
+/// [`RobotModel::from_dh`]: not on one link, not on links joined by one joint).
+fn check_self_collision(arm: &ArmSpec, start: &[Real], goal: &[Real]) -> Result<(), PlanError> {
+    let robot = RobotModel::from_dh(arm);
+    for (endpoint, q) in [("start", start), ("goal", goal)] {
+        if let Some(c) = robot.self_distance(q).filter(|c| c.distance < 0.0) {
+            return Err(PlanError::SelfCollision { endpoint, link: c.link, other: c.other, depth: -c.distance });
+        }
+    }
+    Ok(())
+}
+
 /// Plans `request` in arm mode.
 pub fn plan_arm_mode(
     request: &PlanRequest,
@@ -73,6 +85,9 @@ pub fn plan_arm_mode(
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(&arm, q));
     let start = resolve_joints(&arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(&arm, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(&arm, &start)))?;
+    if request.self_collision {
+        check_self_collision(&arm, &start, &goal)?;
+    }
     let settings = ArmSettings {
         algorithm: request.algorithm,
         population: request.population,

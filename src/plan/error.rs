@@ -83,6 +83,19 @@ pub enum PlanError {
     /// A bug; the message goes to the log only.
     #[error("internal error: {0}")]
     Internal(String),
+    /// The start or goal has the arm in collision with itself (`START_IN_COLLISION` or
+    /// `GOAL_IN_COLLISION`).
+    #[error("the {endpoint} is in self-collision: link {link} against link {other}, {depth:.3} mm deep")]
+    SelfCollision {
+        /// `start` or `goal`.
+        endpoint: &'static str,
+        /// One link of the closest pair.
+        link: String,
+        /// The other link.
+        other: String,
+        /// Penetration depth (mm, positive).
+        depth: f64,
+    },
 }
 
 fn link_text(link: Option<usize>) -> String {
@@ -108,6 +121,8 @@ impl PlanError {
             PlanError::TimedOut { .. } => ErrorCode::TimedOut,
             PlanError::Cancelled => ErrorCode::Cancelled,
             PlanError::Internal(_) => ErrorCode::Internal,
+            PlanError::SelfCollision { endpoint: "start", .. } => ErrorCode::StartInCollision,
+            PlanError::SelfCollision { .. } => ErrorCode::GoalInCollision,
         }
     }
 
@@ -117,7 +132,7 @@ impl PlanError {
             PlanError::InvalidRequest { field, .. } => Some(field),
             PlanError::StartInCollision { .. } | PlanError::StartUnreachable { .. } => Some("start"),
             PlanError::GoalInCollision { .. } | PlanError::GoalUnreachable { .. } => Some("goal"),
-            PlanError::NoIkSolution { endpoint, .. } => Some(endpoint),
+            PlanError::NoIkSolution { endpoint, .. } | PlanError::SelfCollision { endpoint, .. } => Some(endpoint),
             _ => None,
         }
     }
@@ -134,6 +149,9 @@ impl PlanError {
             | PlanError::NoIkSolution { details, .. }
             | PlanError::PlanningFailed { details, .. } => Some(details.clone()),
             PlanError::TimedOut { deadline_ms } => Some(json!({ "deadline_ms": deadline_ms })),
+            PlanError::SelfCollision { link, other, depth, .. } => {
+                Some(json!({ "pair": [link, other], "kind": "self", "depth_mm": depth, "distance_mm": -depth }))
+            }
             _ => None,
         }
     }

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::geometry::Sphere;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::ArmInput;
 use crate::math::Real;
 use crate::planning::Algorithm;
 
@@ -54,9 +54,10 @@ pub struct Bounds {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"scenario": "paper/four", "algorithm": "igeo", "seed": 7}))]
 pub struct PlanRequest {
-    /// The arm; the paper's Table 1 arm when absent.
+    /// The arm: a D-H arm, a URDF robot, or a name (`paper`, `ur5`, `ur5e`, `ur10e`, or one
+    /// registered with `PUT /v1/arms/{name}`); the paper's Table 1 arm when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub arm: Option<ArmSpec>,
+    pub arm: Option<ArmInput>,
     /// A built-in preset, `paper/<name>` or `arm/<name>`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenario: Option<String>,
@@ -110,6 +111,10 @@ pub struct PlanRequest {
     /// Refine the optimiser's path towards the shortest collision-free path (default true).
     #[serde(default = "yes")]
     pub refine: bool,
+    /// Check the arm against itself (default true): every link pair except those on one rigid
+    /// body, bodies joined by one joint, and the SRDF's disabled pairs.
+    #[serde(default = "yes")]
+    pub self_collision: bool,
 }
 
 fn default_population() -> usize {
@@ -152,6 +157,7 @@ impl Default for PlanRequest {
             acceleration_scaling: 1.0,
             dt: default_dt(),
             refine: true,
+            self_collision: true,
         }
     }
 }

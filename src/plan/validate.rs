@@ -157,8 +157,7 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         None => None,
     };
     check_budget(request)?;
-    let arm = request.arm.clone().unwrap_or_default();
-    arm.validate("arm")?;
+    let arm = crate::kinematics::arm_input::planning_arm(request.arm.as_ref())?;
     let mode = request.mode.or(scenario.map(|s| s.mode)).unwrap_or_default();
     let pick = |given: &Option<Endpoint>, preset: Option<&Endpoint>| given.clone().or_else(|| preset.cloned());
     let start = pick(&request.start, scenario.map(|s| &s.start))

@@ -1,0 +1,74 @@
+//! A [`RobotModel`] for a D-H arm: the D-H table as a [`KinematicChain`], and per link the
+//! capsules along its `d` and `a` offsets (the segments of [`super::link_polyline`]), with the
+//! tool's capsule on the last link. Self-collision skips capsules on one link and on links
+//! joined by one joint.
+
+use parry3d_f64::math::Vector;
+use parry3d_f64::shape::SharedShape;
+
+use super::arm::{ArmSpec, DhConvention};
+use super::chain::KinematicChain;
+use super::fk::{Frame, link_polyline};
+use super::robot::{LinkShape, RobotLink, RobotModel};
+use crate::math::Real;
+
+/// Segments shorter than this (mm) carry no capsule.
+const MIN_CAPSULE_LENGTH: Real = 1e-9;
+
+/// The moving frame that carries polyline segment `s` of an `n`-joint arm.
+fn segment_frame(convention: DhConvention, s: usize, n: usize) -> usize {
+    if s >= 2 * n {
+        return n;
+    }
+    match convention {
+        DhConvention::Standard => s / 2 + 1,
+        DhConvention::Modified => s / 2 + s % 2,
+    }
+}
+
+impl RobotModel {
+    /// The D-H arm `arm` (validated) with its link capsules.
+    pub fn from_dh(arm: &ArmSpec) -> Self {
+        let chain = KinematicChain::from_dh(arm);
+        let n = chain.dof();
+        let q0 = vec![0.0; n];
+        let (frames, _) = chain.frames(&q0);
+        let pts = link_polyline(arm, &q0);
+        let mut links: Vec<RobotLink> = (0..=n)
+            .map(|k| RobotLink { name: format!("link_{k}"), frame: k, offset: Frame::identity(), shapes: Vec::new() })
+            .collect();
+        links.push(RobotLink { name: "tool".into(), frame: n, offset: Frame::identity(), shapes: Vec::new() });
+        for (s, w) in pts.windows(2).enumerate() {
+            if (w[1] - w[0]).norm() <= MIN_CAPSULE_LENGTH {
+                continue;
+            }
+            let k = segment_frame(arm.convention, s, n);
+            let inv = frames[k].inverse();
+            let (a, b) = (inv.rotation * w[0].coords + inv.origin, inv.rotation * w[1].coords + inv.origin);
+            let radius = arm.capsule_radius(k.saturating_sub(1).min(n - 1));
+            let shape = SharedShape::capsule(Vector::new(a.x, a.y, a.z), Vector::new(b.x, b.y, b.z), radius);
+            let link = if s >= 2 * n { n + 1 } else { k };
+            links[link].shapes.push(LinkShape { local: Frame::identity(), shape });
+        }
+        let body = |l: usize| links[l].frame;
+        let mut self_pairs = Vec::new();
+        for a in 0..links.len() {
+            for b in a + 1..links.len() {
+                let (fa, fb) = (body(a), body(b));
+                if !links[a].shapes.is_empty() && !links[b].shapes.is_empty() && fa.abs_diff(fb) > 1 {
+                    self_pairs.push((a, b));
+                }
+            }
+        }
+        Self {
+            name: arm.name.clone(),
+            chain,
+            joint_limits: arm.joint_limits.clone(),
+            max_velocity: arm.max_velocity.clone(),
+            max_acceleration: arm.max_acceleration.clone(),
+            max_jerk: None,
+            links,
+            self_pairs,
+        }
+    }
+}
