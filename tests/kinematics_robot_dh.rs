@@ -1,9 +1,9 @@
 //! D-H arms as robot models: the general chain reproduces D-H FK, the capsules sit on the link
 //! polyline, and self-collision flags no pose the real arm takes but does flag a folded arm.
 
-use eyrie::kinematics::{ArmSpec, RobotModel, builtin, flange_frame, link_polyline};
+use eyrie::kinematics::fk::flange_frame;
+use eyrie::kinematics::{ArmSpec, RobotModel, builtin, link_polyline};
 use parry3d_f64::math::Vector;
-use parry3d_f64::query::PointQuery;
 
 fn scenarios() -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/arm.json")).unwrap();
