@@ -35,7 +35,8 @@ async fn a_registered_urdf_arm_is_listed_named_in_fk_and_ik_and_deleted() {
     let fk = post(&app, "/v1/kinematics/fk", &json!({ "arm": "mbm-ur5", "joints": q })).await;
     assert_eq!(fk.status, StatusCode::OK, "{}", fk.text);
     let check = UrdfCheck::new(ur5()["urdf"].as_str().unwrap());
-    let names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"];
+    let names =
+        ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"];
     let values: Vec<(&str, f64)> = names.iter().copied().zip(q).collect();
     let want = check.poses(&values)[check.link("ee_link")];
     for k in 0..3 {
@@ -63,7 +64,9 @@ async fn a_registered_urdf_arm_is_listed_named_in_fk_and_ik_and_deleted() {
 async fn bad_robots_and_names_are_invalid_requests_that_say_why() {
     let (_, app) = app_with(config(1, 4));
     let mut loopy = ur5();
-    loopy["urdf"] = json!("<robot name=\"x\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint><joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>");
+    loopy["urdf"] = json!(
+        "<robot name=\"x\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint><joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>"
+    );
     let mut no_group = ur5();
     no_group["group"] = json!("arm");
     let cases = [
@@ -79,7 +82,10 @@ async fn bad_robots_and_names_are_invalid_requests_that_say_why() {
         assert_eq!((a.status, a.code()), (StatusCode::UNPROCESSABLE_ENTITY, "INVALID_REQUEST"), "{uri}: {}", a.text);
         assert!(a.text.contains(want), "{uri}: {} should say {want}", a.text);
     }
-    assert_eq!(send(&app, Method::DELETE, "/v1/arms/paper", &Value::Null).await.status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(
+        send(&app, Method::DELETE, "/v1/arms/paper", &Value::Null).await.status,
+        StatusCode::UNPROCESSABLE_ENTITY
+    );
     assert_eq!(send(&app, Method::DELETE, "/v1/arms/nothing", &Value::Null).await.status, StatusCode::NOT_FOUND);
 }
 
@@ -96,7 +102,7 @@ async fn built_in_ur5_by_name_plans_in_arm_mode_with_ur_joint_names() {
     assert_eq!(a.body["trajectory"]["joint_names"][2], "elbow_joint");
     // Folded onto itself: refused as self-collision, with the pair; allowed with the flag off.
     let mut folded = body.clone();
-    folded["start"] = json!({"joints": [0.0, -1.5707963267948966, 3.0, 0.0, 0.0, 0.0]});
+    folded["start"] = json!({"joints": [0.0, -std::f64::consts::FRAC_PI_2, 3.0, 0.0, 0.0, 0.0]});
     let a = post(&app, "/v1/plan", &folded).await;
     assert_eq!(a.code(), "START_IN_COLLISION", "{}", a.text);
     assert_eq!(a.body["error"]["details"]["kind"], "self");

@@ -38,7 +38,11 @@ fn built_in_ur_arms_take_their_home_poses_and_flag_a_folded_arm() {
         arm.validate("arm").unwrap();
         let robot = RobotModel::from_dh(&arm);
         assert_eq!(robot.joint_names()[0], "shoulder_pan_joint");
-        for q in [[0.0; 6], [0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2, 0.0, 0.0], [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0]] {
+        for q in [
+            [0.0; 6],
+            [0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2, 0.0, 0.0],
+            [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0],
+        ] {
             let c = robot.self_distance(&q).unwrap();
             assert!(c.distance > 0.0, "{name} {q:?}: {c:?}");
         }

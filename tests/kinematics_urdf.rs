@@ -6,7 +6,7 @@ mod robot_support;
 
 use std::collections::BTreeMap;
 
-use eyrie::kinematics::robot::{PlacedShape, signed_distance, frame_pose};
+use eyrie::kinematics::robot::{PlacedShape, frame_pose, signed_distance};
 use eyrie::kinematics::robot_urdf::{UrdfInput, build};
 use eyrie::kinematics::{Frame, RobotModel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
@@ -118,11 +118,18 @@ fn independent_free(check: &UrdfCheck, disabled: &[(usize, usize)], scene: &[Obs
         }
     }
     let adjacent = |a: usize, b: usize| {
-        check.joints.iter().any(|j| j.1 != "fixed" && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a)))
+        check
+            .joints
+            .iter()
+            .any(|j| j.1 != "fixed" && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a)))
     };
     for a in 0..n {
         for b in a + 1..n {
-            if body[a] == body[b] || adjacent(body[a], body[b]) || disabled.contains(&(a, b)) || disabled.contains(&(b, a)) {
+            if body[a] == body[b]
+                || adjacent(body[a], body[b])
+                || disabled.contains(&(a, b))
+                || disabled.contains(&(b, a))
+            {
                 continue;
             }
             for (ca, ra) in &world[a] {
@@ -192,7 +199,10 @@ fn fk_equals_an_independent_product_of_the_urdf_transforms() {
 fn mbm_start_and_goal_validity_matches_an_independent_checker() {
     let robot = spheres_robot();
     let check = UrdfCheck::new(&read("ur5_spherized.urdf"));
-    let srdf = roxmltree::Document::parse(&read("ur5.srdf")).unwrap().root_element().children()
+    let srdf = roxmltree::Document::parse(&read("ur5.srdf"))
+        .unwrap()
+        .root_element()
+        .children()
         .filter(|n| n.has_tag_name("disable_collisions"))
         .filter_map(|n| {
             let (a, b) = (n.attribute("link1")?, n.attribute("link2")?);
@@ -236,7 +246,8 @@ fn the_mesh_urdf_loads_with_its_stl_files_and_has_the_same_kinematics() {
             meshes.insert(name.to_owned(), std::fs::read(format!("{MBM}/{path}")).unwrap());
         }
     }
-    let input = UrdfInput { urdf: &urdf, srdf: Some(&srdf), group: Some("manipulator"), meshes, ..UrdfInput::default() };
+    let input =
+        UrdfInput { urdf: &urdf, srdf: Some(&srdf), group: Some("manipulator"), meshes, ..UrdfInput::default() };
     let robot = build(&input).unwrap();
     let spheres = spheres_robot();
     let q = [0.3, -1.2, 1.1, -0.4, 0.9, 2.0];
@@ -271,13 +282,17 @@ fn bad_robots_are_refused_with_a_reason() {
         let e = build(&input).unwrap_err().to_string();
         assert!(e.contains(want), "{e} should contain {want}");
     }
-    let prismatic = urdf.replacen("name=\"elbow_joint\" type=\"revolute\"", "name=\"elbow_joint\" type=\"prismatic\"", 1);
+    let prismatic =
+        urdf.replacen("name=\"elbow_joint\" type=\"revolute\"", "name=\"elbow_joint\" type=\"prismatic\"", 1);
     assert_ne!(prismatic, urdf);
     let e = build(&UrdfInput { urdf: &prismatic, tip_link: Some("ee_link"), ..UrdfInput::default() }).unwrap_err();
     assert!(e.to_string().contains("elbow_joint") && e.to_string().contains("prismatic"), "{e}");
     let mut long = String::from("<robot name=\"long\"><link name=\"l0\"/>");
     for i in 1..=13 {
-        long += &format!("<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"continuous\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/></joint>", i - 1);
+        long += &format!(
+            "<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"continuous\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/></joint>",
+            i - 1
+        );
     }
     long += "</robot>";
     let e = build(&UrdfInput { urdf: &long, ..UrdfInput::default() }).unwrap_err();

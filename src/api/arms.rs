@@ -92,7 +92,9 @@ fn store_error(e: &ArmStoreError) -> ApiError {
 fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
     let (arm, source) = match builtin(name) {
         Some(dh) => (ArmInput::Dh(dh), "builtin"),
-        None => (state.arms.get(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?, "registered"),
+        None => {
+            (state.arms.get(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?, "registered")
+        }
     };
     let robot = arm.robot().map_err(invalid)?;
     Ok(ArmView { summary: summary(name, source, &arm, &robot), arm })
@@ -165,7 +167,11 @@ pub async fn delete(State(state): State<AppState>, Path(name): Path<String>) -> 
     if builtin(&name).is_some() {
         return Err(ApiError::invalid("name", format!("\"{name}\" is a built-in arm and cannot be removed")));
     }
-    if state.arms.delete(&name) { Ok(StatusCode::NO_CONTENT) } else { Err(ApiError::not_found(format!("no registered arm called `{name}`"))) }
+    if state.arms.delete(&name) {
+        Ok(StatusCode::NO_CONTENT)
+    } else {
+        Err(ApiError::not_found(format!("no registered arm called `{name}`")))
+    }
 }
 
 /// `GET /v1/arms/default`, `GET /v1/arms`, `GET|PUT|DELETE /v1/arms/{name}`.

@@ -76,7 +76,10 @@ pub async fn submit(
     request.arm = state.arms.resolve(request.arm.take());
     validate(&request)?;
     let metrics = state.metrics.clone();
-    let view = JobView { arm: request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh), ..JobView::queued(JobKind::Plan) };
+    let view = JobView {
+        arm: request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh),
+        ..JobView::queued(JobKind::Plan)
+    };
     let work: JobWork = Box::new(move |ctx| {
         let mut observer = |p: &Progress| ctx.report(p);
         let mut control = RunControl::new(Some(ctx.cancel_flag()), Some(&mut observer));

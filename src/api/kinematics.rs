@@ -11,9 +11,9 @@ use axum::extract::State;
 use super::AppState;
 use super::error::{ApiError, ErrorBody};
 use super::json::ApiJson;
+use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::fk::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
-use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::{
     ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
 };
@@ -93,7 +93,10 @@ pub struct FkResponse {
         (status = 413, description = "Body over the limit", body = ErrorBody),
         (status = 415, description = "Not `application/json`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody)))]
-pub async fn fk(State(state): State<AppState>, ApiJson(request): ApiJson<FkRequest>) -> Result<Json<FkResponse>, ApiError> {
+pub async fn fk(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<FkRequest>,
+) -> Result<Json<FkResponse>, ApiError> {
     let arm = match state.arms.resolve(request.arm) {
         Some(ArmInput::Urdf(urdf)) => {
             let robot = state.on_pool(move || urdf.build()).await?.map_err(invalid)?;

@@ -59,7 +59,11 @@ pub fn run(args: &PlanArgs) -> ExitCode {
         Err(e) => return fail(&e),
     };
     if let Some(dir) = &args.plots {
-        match crate::plots::write_plan_plots(dir, &result, request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh).as_ref()) {
+        match crate::plots::write_plan_plots(
+            dir,
+            &result,
+            request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh).as_ref(),
+        ) {
             Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
             Err(e) => return super::fail(&e.to_string()),
         }

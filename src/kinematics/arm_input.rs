@@ -51,7 +51,10 @@ impl UrdfArm {
     /// Decodes the meshes and builds the robot model.
     pub fn build(&self) -> Result<RobotModel, KinematicsError> {
         if self.meshes.len() > MAX_MESH_FILES {
-            return Err(KinematicsError::field("arm.meshes", format!("at most {MAX_MESH_FILES} files, got {}", self.meshes.len())));
+            return Err(KinematicsError::field(
+                "arm.meshes",
+                format!("at most {MAX_MESH_FILES} files, got {}", self.meshes.len()),
+            ));
         }
         let mut meshes = BTreeMap::new();
         for (name, text) in &self.meshes {
@@ -95,12 +98,12 @@ impl<'de> Deserialize<'de> for ArmInput {
         let value = serde_json::Value::deserialize(d)?;
         match &value {
             serde_json::Value::String(name) => Ok(Self::Name(name.clone())),
-            serde_json::Value::Object(map) if map.contains_key("urdf") => {
-                serde_path_to_error::deserialize(value).map(Self::Urdf).map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner())))
-            }
-            serde_json::Value::Object(_) => {
-                serde_path_to_error::deserialize(value).map(Self::Dh).map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner())))
-            }
+            serde_json::Value::Object(map) if map.contains_key("urdf") => serde_path_to_error::deserialize(value)
+                .map(Self::Urdf)
+                .map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner()))),
+            serde_json::Value::Object(_) => serde_path_to_error::deserialize(value)
+                .map(Self::Dh)
+                .map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner()))),
             _ => Err(D::Error::custom("arm must be a name, a D-H arm object or a {\"urdf\": ...} object")),
         }
     }
@@ -131,9 +134,7 @@ impl ArmInput {
                 arm.validate("arm")?;
                 Ok(RobotModel::from_dh(arm))
             }
-            Self::Name(name) => builtin(name)
-                .map(|arm| RobotModel::from_dh(&arm))
-                .ok_or_else(|| unknown(name)),
+            Self::Name(name) => builtin(name).map(|arm| RobotModel::from_dh(&arm)).ok_or_else(|| unknown(name)),
         }
     }
 }
@@ -142,7 +143,10 @@ impl ArmInput {
 pub fn unknown(name: &str) -> KinematicsError {
     KinematicsError::field(
         "arm",
-        format!("no arm called \"{name}\" (built in: {}; or register one with PUT /v1/arms/{{name}})", super::builtin::BUILTIN_ARMS.join(", ")),
+        format!(
+            "no arm called \"{name}\" (built in: {}; or register one with PUT /v1/arms/{{name}})",
+            super::builtin::BUILTIN_ARMS.join(", ")
+        ),
     )
 }
 

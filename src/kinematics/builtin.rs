@@ -14,7 +14,14 @@ pub const UR_ACCELERATION: Real = 5.0;
 
 /// A UR arm from its `d1, a2, a3, d4, d5, d6` (mm), joint speeds (rad/s) and capsule radii (mm).
 fn ur(name: &str, [d1, a2, a3, d4, d5, d6]: [Real; 6], speeds: [Real; 6], radii: [Real; 6]) -> ArmSpec {
-    let rows = [(0.0, FRAC_PI_2, d1), (a2, 0.0, 0.0), (a3, 0.0, 0.0), (0.0, FRAC_PI_2, d4), (0.0, -FRAC_PI_2, d5), (0.0, 0.0, d6)];
+    let rows = [
+        (0.0, FRAC_PI_2, d1),
+        (a2, 0.0, 0.0),
+        (a3, 0.0, 0.0),
+        (0.0, FRAC_PI_2, d4),
+        (0.0, -FRAC_PI_2, d5),
+        (0.0, 0.0, d6),
+    ];
     ArmSpec {
         name: name.to_owned(),
         dh: rows.iter().map(|&(a, alpha, d)| DhJoint { a, alpha, d, theta_offset: 0.0 }).collect(),
@@ -26,9 +33,16 @@ fn ur(name: &str, [d1, a2, a3, d4, d5, d6]: [Real; 6], speeds: [Real; 6], radii:
         tool: None,
         link_radii: Some(radii.to_vec()),
         joint_names: Some(
-            ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
-                .map(str::to_owned)
-                .to_vec(),
+            [
+                "shoulder_pan_joint",
+                "shoulder_lift_joint",
+                "elbow_joint",
+                "wrist_1_joint",
+                "wrist_2_joint",
+                "wrist_3_joint",
+            ]
+            .map(str::to_owned)
+            .to_vec(),
         ),
     }
 }
@@ -40,8 +54,12 @@ pub fn builtin(name: &str) -> Option<ArmSpec> {
     let slow = 2.0 * PI / 3.0; // 120 °/s
     Some(match name {
         "paper" => ArmSpec::paper(),
-        "ur5" => ur("ur5", [89.159, -425.0, -392.25, 109.15, 94.65, 82.3], [fast; 6], [60.0, 55.0, 45.0, 40.0, 40.0, 35.0]),
-        "ur5e" => ur("ur5e", [162.5, -425.0, -392.2, 133.3, 99.7, 99.6], [fast; 6], [65.0, 55.0, 45.0, 40.0, 40.0, 35.0]),
+        "ur5" => {
+            ur("ur5", [89.159, -425.0, -392.25, 109.15, 94.65, 82.3], [fast; 6], [60.0, 55.0, 45.0, 40.0, 40.0, 35.0])
+        }
+        "ur5e" => {
+            ur("ur5e", [162.5, -425.0, -392.2, 133.3, 99.7, 99.6], [fast; 6], [65.0, 55.0, 45.0, 40.0, 40.0, 35.0])
+        }
         "ur10e" => ur(
             "ur10e",
             [180.7, -612.7, -571.55, 174.15, 119.85, 116.55],

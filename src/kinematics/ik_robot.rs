@@ -18,7 +18,10 @@ pub fn solve_robot(
     method: IkMethod,
 ) -> Result<IkResult, KinematicsError> {
     if method == IkMethod::Analytic {
-        return Err(KinematicsError::field("method", "the closed form needs a UR-type D-H arm; use numeric for a URDF arm"));
+        return Err(KinematicsError::field(
+            "method",
+            "the closed form needs a UR-type D-H arm; use numeric for a URDF arm",
+        ));
     }
     if let Some(seed) = seed {
         robot.validate_joints("seed", seed)?;
@@ -27,7 +30,13 @@ pub fn solve_robot(
     if !finite {
         return Err(KinematicsError::field("target", "position and orientation must be finite"));
     }
-    let options = NumericOptions { timeout: std::time::Duration::from_millis(ROBOT_IK_TIMEOUT_MS), ..NumericOptions::default() };
+    let options =
+        NumericOptions { timeout: std::time::Duration::from_millis(ROBOT_IK_TIMEOUT_MS), ..NumericOptions::default() };
     let out = NumericIk::for_chain(&robot.chain, &robot.joint_limits).solve(target, seed, &options);
-    Ok(IkResult { method: IkMethod::Numeric, solutions: out.solution.into_iter().collect(), singular: false, unreachable: out.unreachable })
+    Ok(IkResult {
+        method: IkMethod::Numeric,
+        solutions: out.solution.into_iter().collect(),
+        singular: false,
+        unreachable: out.unreachable,
+    })
 }

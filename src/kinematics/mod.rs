@@ -29,15 +29,15 @@ pub mod ur_geometry;
 pub mod urdf;
 pub mod workspace;
 
+pub use arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use arm_input::{ArmInput, UrdfArm};
 pub use builtin::builtin;
-pub use fk::Frame;
 pub use chain::{ChainJoint, KinematicChain};
-pub use robot::{PlacedShape, RobotLink, RobotModel, SelfContact};
-pub use arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use error::KinematicsError;
+pub use fk::Frame;
 pub use fk::{flange_pose, joint_frames, link_polyline, tool_pose};
 pub use ik::{IkMethod, IkResult, solve};
 pub use ik_types::{Branch, IkSolution, Unreachable, UnreachableCode};
 pub use reach::{ReachKind, ReachModel, ReachVerdict, reach_check};
+pub use robot::{PlacedShape, RobotLink, RobotModel, SelfContact};
 pub use workspace::{WorkspaceReport, sweep};

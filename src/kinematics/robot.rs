@@ -166,7 +166,10 @@ impl RobotModel {
     pub fn validate_joints(&self, field: &str, q: &[Real]) -> Result<(), super::KinematicsError> {
         use super::KinematicsError;
         if q.len() != self.dof() {
-            return Err(KinematicsError::field(field, format!("must have one entry per joint ({}), got {}", self.dof(), q.len())));
+            return Err(KinematicsError::field(
+                field,
+                format!("must have one entry per joint ({}), got {}", self.dof(), q.len()),
+            ));
         }
         for (i, (&v, l)) in q.iter().zip(&self.joint_limits).enumerate() {
             if !v.is_finite() {

@@ -165,10 +165,10 @@ fn mesh_shape(
     meshes: &BTreeMap<String, Vec<u8>>,
     triangles: &mut usize,
 ) -> Result<SharedShape, KinematicsError> {
-    let bytes = meshes
-        .get(filename)
-        .or_else(|| filename.strip_prefix("package://").and_then(|f| meshes.get(f)))
-        .ok_or_else(|| field("meshes", format!("link \"{link}\" references mesh \"{filename}\", which is not given")))?;
+    let bytes =
+        meshes.get(filename).or_else(|| filename.strip_prefix("package://").and_then(|f| meshes.get(f))).ok_or_else(
+            || field("meshes", format!("link \"{link}\" references mesh \"{filename}\", which is not given")),
+        )?;
     let mesh = stl::parse(bytes).map_err(|m| field(&format!("meshes[\"{filename}\"]"), format!("the STL {m}")))?;
     *triangles += mesh.triangles.len();
     if *triangles > MAX_ROBOT_TRIANGLES {
@@ -183,14 +183,21 @@ fn mesh_shape(
         .ok_or_else(|| field(&format!("meshes[\"{filename}\"]"), "the mesh is degenerate (no convex hull)"))
 }
 
-fn link_shapes(u: &Urdf, l: usize, input: &UrdfInput<'_>, triangles: &mut usize) -> Result<Vec<LinkShape>, KinematicsError> {
+fn link_shapes(
+    u: &Urdf,
+    l: usize,
+    input: &UrdfInput<'_>,
+    triangles: &mut usize,
+) -> Result<Vec<LinkShape>, KinematicsError> {
     let link = &u.links[l];
     link.collisions
         .iter()
         .map(|c| {
             let (local, shape) = match &c.geometry {
                 UrdfGeometry::Sphere { radius } => (c.origin, SharedShape::ball(*radius)),
-                UrdfGeometry::Box { size } => (c.origin, SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0)),
+                UrdfGeometry::Box { size } => {
+                    (c.origin, SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0))
+                }
                 UrdfGeometry::Cylinder { radius, length } => {
                     (c.origin.then(&y_to_z()), SharedShape::cylinder(length / 2.0, *radius))
                 }
@@ -220,15 +227,10 @@ fn self_pairs(u: &Urdf, s: Option<&Srdf>, has_shapes: &[bool]) -> Vec<(usize, us
         body[a] = b;
     }
     let roots: Vec<usize> = (0..n).map(|i| find(&mut body, i)).collect();
-    let adjacent: Vec<(usize, usize)> = u
-        .joints
-        .iter()
-        .filter(|j| j.kind != JointKind::Fixed)
-        .map(|j| (roots[j.parent], roots[j.child]))
-        .collect();
-    let disabled: Vec<(usize, usize)> = s
-        .map(|s| s.disabled.iter().filter_map(|(a, b)| Some((u.link(a)?, u.link(b)?))).collect())
-        .unwrap_or_default();
+    let adjacent: Vec<(usize, usize)> =
+        u.joints.iter().filter(|j| j.kind != JointKind::Fixed).map(|j| (roots[j.parent], roots[j.child])).collect();
+    let disabled: Vec<(usize, usize)> =
+        s.map(|s| s.disabled.iter().filter_map(|(a, b)| Some((u.link(a)?, u.link(b)?))).collect()).unwrap_or_default();
     let mut pairs = Vec::new();
     for a in 0..n {
         for b in a + 1..n {
@@ -248,12 +250,21 @@ fn self_pairs(u: &Urdf, s: Option<&Srdf>, has_shapes: &[bool]) -> Vec<(usize, us
     pairs
 }
 
-fn per_joint(name: &str, values: Option<&[Real]>, n: usize, default: Option<Real>) -> Result<Option<Vec<Real>>, KinematicsError> {
+fn per_joint(
+    name: &str,
+    values: Option<&[Real]>,
+    n: usize,
+    default: Option<Real>,
+) -> Result<Option<Vec<Real>>, KinematicsError> {
     match values {
         None => Ok(default.map(|d| vec![d; n])),
-        Some(v) if v.len() != n => Err(field(name, format!("must have one entry per chain joint ({n}), got {}", v.len()))),
+        Some(v) if v.len() != n => {
+            Err(field(name, format!("must have one entry per chain joint ({n}), got {}", v.len())))
+        }
         Some(v) => match v.iter().position(|x| !x.is_finite() || *x <= 0.0 || *x > 1e6) {
-            Some(i) => Err(field(&format!("{name}[{i}]"), format!("must be a positive finite number up to 1e6, got {}", v[i]))),
+            Some(i) => {
+                Err(field(&format!("{name}[{i}]"), format!("must be a positive finite number up to 1e6, got {}", v[i])))
+            }
             None => Ok(Some(v.to_vec())),
         },
     }
@@ -285,14 +296,5 @@ pub fn build(input: &UrdfInput<'_>) -> Result<RobotModel, KinematicsError> {
     }
     let has_shapes: Vec<bool> = links.iter().map(|l| !l.shapes.is_empty()).collect();
     let self_pairs = self_pairs(&u, s.as_ref(), &has_shapes);
-    Ok(RobotModel {
-        name: u.name,
-        chain,
-        joint_limits,
-        max_velocity,
-        max_acceleration,
-        max_jerk,
-        links,
-        self_pairs,
-    })
+    Ok(RobotModel { name: u.name, chain, joint_limits, max_velocity, max_acceleration, max_jerk, links, self_pairs })
 }

@@ -72,9 +72,10 @@ fn ascii(text: &str) -> Result<StlMesh, String> {
         let mut words = line.split_whitespace();
         match words.next() {
             Some("vertex") => {
-                let xyz: Vec<Real> = words.map(|w| w.parse::<Real>()).collect::<Result<_, _>>().map_err(|_| {
-                    format!("line {}: a vertex needs three numbers", line_no + 1)
-                })?;
+                let xyz: Vec<Real> = words
+                    .map(|w| w.parse::<Real>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("line {}: a vertex needs three numbers", line_no + 1))?;
                 let v: [Real; 3] =
                     xyz.try_into().map_err(|_| format!("line {}: a vertex needs three numbers", line_no + 1))?;
                 corners.push(v);

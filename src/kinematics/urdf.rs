@@ -161,11 +161,7 @@ fn number(node: Node<'_, '_>, attr: &str, what: &str) -> Result<Real, Kinematics
 
 fn positive_length(node: Node<'_, '_>, attr: &str, what: &str) -> Result<Real, KinematicsError> {
     let v = number(node, attr, what)?;
-    if v > 0.0 && v <= 100.0 {
-        Ok(v * MM)
-    } else {
-        Err(err(format!("{what}: {attr} must be in (0, 100] m, got {v}")))
-    }
+    if v > 0.0 && v <= 100.0 { Ok(v * MM) } else { Err(err(format!("{what}: {attr} must be in (0, 100] m, got {v}"))) }
 }
 
 fn child<'a, 'i>(node: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
@@ -200,7 +196,7 @@ fn geometry(node: Node<'_, '_>, what: &str) -> Result<UrdfGeometry, KinematicsEr
         "mesh" => {
             let filename = shape.attribute("filename").ok_or_else(|| err(format!("{what}: filename is missing")))?;
             let scale = shape.attribute("scale").map_or(Ok([1.0; 3]), |t| triple(t, &format!("{what} scale")))?;
-            if scale.iter().any(|&s| s == 0.0) {
+            if scale.contains(&0.0) {
                 return Err(err(format!("{what}: scale must not be zero")));
             }
             Ok(UrdfGeometry::Mesh { filename: filename.to_owned(), scale })
@@ -221,12 +217,7 @@ fn kind(text: &str, joint: &str) -> Result<JointKind, KinematicsError> {
     })
 }
 
-fn link_ref(
-    node: Node<'_, '_>,
-    tag: &str,
-    joint: &str,
-    links: &[UrdfLink],
-) -> Result<usize, KinematicsError> {
+fn link_ref(node: Node<'_, '_>, tag: &str, joint: &str, links: &[UrdfLink]) -> Result<usize, KinematicsError> {
     let name = child(node, tag)
         .and_then(|n| n.attribute("link"))
         .ok_or_else(|| err(format!("joint \"{joint}\": <{tag} link> is missing")))?;
@@ -388,11 +379,27 @@ mod tests {
     fn rejects_bad_robots_with_a_reason() {
         let cases = [
             ("<robot><link name=\"a\">", "malformed XML"),
-            (&robot("<link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"), "\"b\" does not exist"),
-            (&robot("<link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint><joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>"), "loop"),
+            (
+                &robot(
+                    "<link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>",
+                ),
+                "\"b\" does not exist",
+            ),
+            (
+                &robot(
+                    "<link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint><joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>",
+                ),
+                "loop",
+            ),
             (&robot("<link name=\"a\"/><link name=\"b\"/>"), "more than one root"),
-            (&robot("<link name=\"a\"><collision><geometry><sphere radius=\"-1\"/></geometry></collision></link>"), "radius must be"),
-            (&robot("<link name=\"a\"><collision><geometry><cone/></geometry></collision></link>"), "unsupported geometry"),
+            (
+                &robot("<link name=\"a\"><collision><geometry><sphere radius=\"-1\"/></geometry></collision></link>"),
+                "radius must be",
+            ),
+            (
+                &robot("<link name=\"a\"><collision><geometry><cone/></geometry></collision></link>"),
+                "unsupported geometry",
+            ),
         ];
         for (text, want) in cases {
             let e = parse(text).unwrap_err().to_string();

@@ -95,6 +95,9 @@ fn origin(node: roxmltree::Node<'_, '_>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(xyz), UnitQuaternion::from_rotation_matrix(&r))
 }
 
+/// A joint as read: `(name, type, parent link, child link, origin, axis)`.
+pub type JointRow = (String, String, usize, usize, Isometry3<f64>, Vector3<f64>);
+
 /// An independent reading of a URDF: every link's world pose (mm) for named joint values
 /// (others at zero), and every link's collision spheres (centre in the link frame, mm; radius).
 pub struct UrdfCheck {
@@ -103,7 +106,7 @@ pub struct UrdfCheck {
     /// Per link, spheres `(centre, radius)` in the link frame (mm).
     pub spheres: Vec<Vec<(Vector3<f64>, f64)>>,
     /// Joints: `(name, type, parent link, child link, origin, axis)`.
-    pub joints: Vec<(String, String, usize, usize, Isometry3<f64>, Vector3<f64>)>,
+    pub joints: Vec<JointRow>,
 }
 
 impl UrdfCheck {
