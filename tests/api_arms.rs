@@ -75,7 +75,7 @@ async fn bad_robots_and_names_are_invalid_requests_that_say_why() {
         ("/v1/arms/x", no_group, "no group"),
         ("/v1/arms/ur5", ur5(), "built-in"),
         ("/v1/arms/bad%20name", ur5(), "name"),
-        ("/v1/arms/x", json!("ur5"), "not a name"),
+        ("/v1/arms/x", json!("ur5"), "JSON object"),
     ];
     for (uri, body, want) in cases {
         let a = send(&app, Method::PUT, uri, &body).await;
@@ -102,7 +102,7 @@ async fn built_in_ur5_by_name_plans_in_arm_mode_with_ur_joint_names() {
     assert_eq!(a.body["trajectory"]["joint_names"][2], "elbow_joint");
     // Folded onto itself: refused as self-collision, with the pair; allowed with the flag off.
     let mut folded = body.clone();
-    folded["start"] = json!({"joints": [0.0, -std::f64::consts::FRAC_PI_2, 3.0, 0.0, 0.0, 0.0]});
+    folded["start"] = json!({"joints": [0.0, -std::f64::consts::FRAC_PI_2, std::f64::consts::PI, 0.0, 0.0, 0.0]});
     let a = post(&app, "/v1/plan", &folded).await;
     assert_eq!(a.code(), "START_IN_COLLISION", "{}", a.text);
     assert_eq!(a.body["error"]["details"]["kind"], "self");

@@ -46,8 +46,8 @@ fn built_in_ur_arms_take_their_home_poses_and_flag_a_folded_arm() {
             let c = robot.self_distance(&q).unwrap();
             assert!(c.distance > 0.0, "{name} {q:?}: {c:?}");
         }
-        // Elbow folded fully back: the forearm lies on the upper arm's far side, wrist on the base.
-        let folded = [0.0, -FRAC_PI_2, 3.0, 0.0, 0.0, 0.0];
+        // Elbow folded fully back (π): the wrist lies on the upper arm (|a3| < |a2|).
+        let folded = [0.0, -FRAC_PI_2, std::f64::consts::PI, 0.0, 0.0, 0.0];
         let c = robot.self_distance(&folded).unwrap();
         assert!(c.distance < 0.0, "{name} folded: {c:?}");
     }

@@ -38,6 +38,10 @@ pub struct RobotLink {
     pub offset: Frame,
     /// Its collision shapes.
     pub shapes: Vec<LinkShape>,
+    /// How far (mm) the link's own surface lies inside its shapes, for self-collision only: 0
+    /// for URDF geometry; half the capsule radius for D-H capsules, whose radius is an envelope
+    /// for obstacles rather than the link's housing.
+    pub self_inset: Real,
 }
 
 /// A robot: chain, limits, links and the link pairs checked for self-collision.
@@ -148,7 +152,8 @@ impl RobotModel {
         for &(a, b) in &self.self_pairs {
             for &i in &by_link[a] {
                 for &j in &by_link[b] {
-                    let d = signed_distance(&placed[i], &placed[j]);
+                    let d =
+                        signed_distance(&placed[i], &placed[j]) + self.links[a].self_inset + self.links[b].self_inset;
                     if best.as_ref().is_none_or(|c| d < c.distance) {
                         best = Some(SelfContact {
                             link: self.links[a].name.clone(),

@@ -12,6 +12,11 @@ use super::fk::{Frame, link_polyline};
 use super::robot::{LinkShape, RobotLink, RobotModel};
 use crate::math::Real;
 
+/// Fraction of a capsule's radius by which the link's own surface is taken to lie inside it in
+/// self-collision checks: the capsule radius is an envelope for obstacles, and a full-radius
+/// check flags poses the real arm takes (the arm scenario `a3`'s goal, forearm against flange).
+const SELF_INSET: Real = 0.5;
+
 /// Segments shorter than this (mm) carry no capsule.
 const MIN_CAPSULE_LENGTH: Real = 1e-9;
 
@@ -35,9 +40,21 @@ impl RobotModel {
         let (frames, _) = chain.frames(&q0);
         let pts = link_polyline(arm, &q0);
         let mut links: Vec<RobotLink> = (0..=n)
-            .map(|k| RobotLink { name: format!("link_{k}"), frame: k, offset: Frame::identity(), shapes: Vec::new() })
+            .map(|k| RobotLink {
+                name: format!("link_{k}"),
+                frame: k,
+                offset: Frame::identity(),
+                shapes: Vec::new(),
+                self_inset: SELF_INSET * arm.capsule_radius(k.saturating_sub(1).min(n - 1)),
+            })
             .collect();
-        links.push(RobotLink { name: "tool".into(), frame: n, offset: Frame::identity(), shapes: Vec::new() });
+        links.push(RobotLink {
+            name: "tool".into(),
+            frame: n,
+            offset: Frame::identity(),
+            shapes: Vec::new(),
+            self_inset: SELF_INSET * arm.capsule_radius(n - 1),
+        });
         for (s, w) in pts.windows(2).enumerate() {
             if (w[1] - w[0]).norm() <= MIN_CAPSULE_LENGTH {
                 continue;

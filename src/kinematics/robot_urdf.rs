@@ -179,7 +179,10 @@ fn mesh_shape(
         .iter()
         .map(|v| Vector::new(v[0] * scale[0] * 1000.0, v[1] * scale[1] * 1000.0, v[2] * scale[2] * 1000.0))
         .collect();
-    SharedShape::convex_hull(&points)
+    // A degenerate point set must be an error, never a panic of the hull code.
+    std::panic::catch_unwind(|| SharedShape::convex_hull(&points))
+        .ok()
+        .flatten()
         .ok_or_else(|| field(&format!("meshes[\"{filename}\"]"), "the mesh is degenerate (no convex hull)"))
 }
 
@@ -292,7 +295,7 @@ pub fn build(input: &UrdfInput<'_>) -> Result<RobotModel, KinematicsError> {
     let mut links = Vec::with_capacity(u.links.len());
     for (l, (frame, offset)) in placed.into_iter().enumerate() {
         let shapes = link_shapes(&u, l, input, &mut triangles)?;
-        links.push(RobotLink { name: u.links[l].name.clone(), frame, offset, shapes });
+        links.push(RobotLink { name: u.links[l].name.clone(), frame, offset, shapes, self_inset: 0.0 });
     }
     let has_shapes: Vec<bool> = links.iter().map(|l| !l.shapes.is_empty()).collect();
     let self_pairs = self_pairs(&u, s.as_ref(), &has_shapes);
