@@ -97,6 +97,8 @@ pub struct AppState {
     pub backend: JobBackend,
     /// Runs a job's spec on a worker (plans and benchmarks), whichever backend holds it.
     pub executor: Executor,
+    /// Arms registered with `PUT /v1/arms/{name}`.
+    pub arms: Arc<super::arm_store::ArmStore>,
 }
 
 impl AppState {
@@ -118,6 +120,7 @@ impl AppState {
             jobs,
             metrics,
             shutdown: Arc::new(watch::channel(false).0),
+            arms: Arc::new(super::arm_store::ArmStore::default()),
         }
     }
 

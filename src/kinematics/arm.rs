@@ -96,8 +96,11 @@ pub struct ArmSpec {
     /// Jerk limit per joint (rad/s³); when set, trajectories are jerk-limited.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_jerk: Option<Vec<Real>>,
-    /// Joint names, one per joint (at most 64 characters each, distinct); `joint_1` …
-    /// `joint_n` when absent.
+    /// Capsule radius per link (mm), one per joint: the capsules moved by joint i use entry i
+    /// (the tool's capsule the last); `link_radius` for every link when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_radii: Option<Vec<Real>>,
+    /// Joint names, one per joint (the trajectory's `joint_names`); `joint_1` … by default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub joint_names: Option<Vec<String>>,
 }
@@ -140,6 +143,7 @@ impl ArmSpec {
             link_radius: 30.0,
             tool: None,
             max_jerk: None,
+            link_radii: None,
             joint_names: None,
         }
     }
@@ -155,6 +159,11 @@ impl ArmSpec {
             Some(names) => names.clone(),
             None => (1..=self.dof()).map(|i| format!("joint_{i}")).collect(),
         }
+    }
+
+    /// Capsule radius (mm) of the link moved by joint `i` (0-based).
+    pub fn capsule_radius(&self, i: usize) -> Real {
+        self.link_radii.as_ref().and_then(|r| r.get(i).copied()).unwrap_or(self.link_radius)
     }
 
     /// The tool transform, identity when none is set.
@@ -221,6 +230,17 @@ impl ArmSpec {
                 format!("{prefix}.link_radius"),
                 format!("must be between 0 and {MAX_LENGTH_MM} mm, got {}", self.link_radius),
             ));
+        }
+        if let Some(radii) = &self.link_radii {
+            same_len(&format!("{prefix}.link_radii"), radii.len(), n)?;
+            for (i, &r) in radii.iter().enumerate() {
+                if !r.is_finite() || !(0.0..=MAX_LENGTH_MM).contains(&r) {
+                    return Err(KinematicsError::field(
+                        format!("{prefix}.link_radii[{i}]"),
+                        format!("must be between 0 and {MAX_LENGTH_MM} mm, got {r}"),
+                    ));
+                }
+            }
         }
         if let Some(tool) = &self.tool {
             for (k, &p) in tool.position.iter().enumerate() {

@@ -5,7 +5,7 @@ use utoipa::ToSchema;
 
 use super::JointRateLimits;
 use crate::geometry::Obstacle;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::ArmInput;
 use crate::math::Real;
 use crate::planning::Algorithm;
 
@@ -55,9 +55,10 @@ pub struct Bounds {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"scenario": "paper/four", "algorithm": "igeo", "seed": 7}))]
 pub struct PlanRequest {
-    /// The arm; the paper's Table 1 arm when absent.
+    /// The arm: a D-H arm, a URDF robot, or a name (`paper`, `ur5`, `ur5e`, `ur10e`, or one
+    /// registered with `PUT /v1/arms/{name}`); the paper's Table 1 arm when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub arm: Option<ArmSpec>,
+    pub arm: Option<ArmInput>,
     /// A built-in preset, `paper/<name>` or `arm/<name>`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenario: Option<String>,
@@ -121,6 +122,10 @@ pub struct PlanRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<Object>)]
     pub planning_scene: Option<serde_json::Value>,
+    /// Check the arm against itself (default true): every link pair except those on one rigid
+    /// body, bodies joined by one joint, and the SRDF's disabled pairs.
+    #[serde(default = "yes")]
+    pub self_collision: bool,
 }
 
 fn default_population() -> usize {
@@ -165,6 +170,7 @@ impl Default for PlanRequest {
             refine: true,
             limits: None,
             planning_scene: None,
+            self_collision: true,
         }
     }
 }

@@ -143,8 +143,7 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         None => None,
     };
     check_budget(request)?;
-    let arm = request.arm.clone().unwrap_or_default();
-    arm.validate("arm")?;
+    let arm = crate::kinematics::arm_input::planning_arm(request.arm.as_ref())?;
     let arm = match &request.limits {
         Some(limits) => limits.apply(&arm)?,
         None => arm,
