@@ -218,3 +218,19 @@ async fn not_json_is_400_and_json_of_the_wrong_shape_is_422_at_the_top_and_in_a_
     let batch = post(&app, "/v1/plan/batch", &json!({ "requests": [wrong] })).await;
     assert_eq!(batch.body["results"][0]["status"], json!(422), "{}", batch.text);
 }
+
+#[tokio::test]
+async fn a_non_unit_goal_quaternion_is_refused_in_both_modes_as_ik_refuses_it() {
+    let (_, app) = app_with(config(1, 2));
+    for mode in ["point", "arm"] {
+        let body = json!({ "mode": mode, "start": { "position": [300.0, -100.0, 400.0] },
+            "goal": { "position": [300.0, 100.0, 400.0], "quaternion": [0.0, 0.0, 0.0, 2.0] } });
+        let answer = post(&app, "/v1/plan", &body).await;
+        assert_eq!(
+            (answer.status, answer.field()),
+            (StatusCode::UNPROCESSABLE_ENTITY, "goal.quaternion"),
+            "{mode}: {}",
+            answer.text
+        );
+    }
+}

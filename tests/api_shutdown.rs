@@ -87,7 +87,7 @@ async fn draining_keeps_readyz_at_503_ends_streams_with_their_final_event_and_ex
     assert_eq!(ready.status(), 503);
     let text =
         tokio::time::timeout(Duration::from_secs(15), stream.text()).await.expect("the stream ends").expect("reads");
-    let last = text.lines().filter_map(|l| l.strip_prefix("event: ")).last();
+    let last = text.lines().rev().find_map(|l| l.strip_prefix("event: "));
     assert_eq!(
         last,
         Some("cancelled"),

@@ -84,6 +84,13 @@ fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec) -> Result<[Real; 3],
         if !norm.is_finite() || norm < 1e-9 || q.iter().any(|c| !c.is_finite()) {
             return Err(PlanError::invalid(format!("{field}.quaternion"), "must be a finite, non-zero [x, y, z, w]"));
         }
+        // The same rule as `/v1/kinematics/ik`: a unit quaternion within 1e-6.
+        if (norm - 1.0).abs() > 1e-6 {
+            return Err(PlanError::invalid(
+                format!("{field}.quaternion"),
+                format!("must be a unit quaternion, |q| = {norm}"),
+            ));
+        }
         if e.position.is_none() {
             return Err(PlanError::invalid(format!("{field}.quaternion"), "goes with `position`"));
         }
