@@ -36,7 +36,11 @@ impl<'de> Deserialize<'de> for Solids {
         if data.specs.len() != data.solid_index.len() {
             return Err(serde::de::Error::custom("solids: one index per spec expected"));
         }
-        let rebuild = |(spec, &index): (&Obstacle, &usize)| match spec.build(&format!("obstacles[{index}]"), index, MAX_COORDINATE_MM)? {
+        let rebuild = |(spec, &index): (&Obstacle, &usize)| match spec.build(
+            &format!("obstacles[{index}]"),
+            index,
+            MAX_COORDINATE_MM,
+        )? {
             Built::Solid(solid) => Ok(*solid),
             Built::Sphere(_) => Err(GeometryError::invalid(format!("obstacles[{index}]"), "a sphere among the solids")),
         };

@@ -31,6 +31,7 @@ fn ur(name: &str, [d1, a2, a3, d4, d5, d6]: [Real; 6], speeds: [Real; 6], radii:
         max_acceleration: vec![UR_ACCELERATION; 6],
         link_radius: radii[0],
         tool: None,
+        max_jerk: None,
         link_radii: Some(radii.to_vec()),
         joint_names: Some(
             [
