@@ -67,7 +67,7 @@ async fn wait_healthy(client: &reqwest::Client, base: &str) {
 }
 
 async fn submit_long(client: &reqwest::Client, base: &str) -> String {
-    let body = json!({ "scenario": "paper/four", "population": 200, "iterations": 20000 });
+    let body = json!({ "scenario": "paper/four", "population": 200, "iterations": 20000, "waypoints": 64 });
     let answer: Value =
         client.post(format!("{base}/v1/jobs")).json(&body).send().await.expect("sent").json().await.expect("JSON");
     answer["id"].as_str().expect("an id").to_owned()

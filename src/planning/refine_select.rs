@@ -100,7 +100,7 @@ pub fn refine_candidates(
     // The first candidate's own refinement is the fallback when no finalist is clear.
     let clear_best = results
         .iter()
-        .filter(|p| strictly_clear(problem, p))
+        .filter(|p| within_bounds(problem, p) && strictly_clear(problem, p))
         .min_by(|a, b| polyline_length(a).total_cmp(&polyline_length(b)))
         .cloned();
     let points = match clear_best {
@@ -135,7 +135,16 @@ fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
             let via: P3 = std::array::from_fn(|i| 0.5 * (s[i] + g[i]) + offset * (phi.cos() * v[i] + phi.sin() * w[i]));
             vec![s, via, g]
         })
+        .filter(|path| within_bounds(problem, path))
         .collect()
+}
+
+/// True when every point of `path` lies in the problem's search box (1 µm of slack): a
+/// refined path never leaves the box the request set.
+fn within_bounds(problem: &PointProblem, path: &[P3]) -> bool {
+    const SLACK_MM: Real = 1e-3;
+    let (min, max) = problem.bounds();
+    path.iter().all(|p| (0..3).all(|i| p[i] >= min[i] - SLACK_MM && p[i] <= max[i] + SLACK_MM))
 }
 
 /// Up to `max_candidates` polylines from `candidates`, best first, each within `slack` of the
