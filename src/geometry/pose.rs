@@ -13,7 +13,7 @@ pub const QUATERNION_NORM_TOLERANCE: Real = 1e-6;
 /// A pose: `position` (mm) and `quaternion` `[x, y, z, w]`; identity when left out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-#[schema(example = json!({"position": [400.0, 0.0, 200.0], "quaternion": [0.0, 0.0, 0.0, 1.0]}))]
+#[schema(as = ShapePose, example = json!({"position": [400.0, 0.0, 200.0], "quaternion": [0.0, 0.0, 0.0, 1.0]}))]
 pub struct Pose {
     /// Position (mm).
     #[serde(default)]
