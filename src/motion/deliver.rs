@@ -79,6 +79,18 @@ pub fn deliver(
     acceleration_scaling: Real,
     dt: Real,
 ) -> Result<Delivered, String> {
+    deliver_with(arm, model, joints, (velocity_scaling, acceleration_scaling, dt), &BLEND_DEVIATIONS)
+}
+
+/// As [`deliver`], with the blend sizes (rad) tried given; `(velocity_scaling,
+/// acceleration_scaling, dt)` as there. An empty list times the exact polyline only.
+pub fn deliver_with(
+    arm: &ArmSpec,
+    model: &CollisionModel,
+    joints: &[Vec<Real>],
+    (velocity_scaling, acceleration_scaling, dt): (Real, Real, Real),
+    deviations: &[Real],
+) -> Result<Delivered, String> {
     let (start, goal) = match (joints.first(), joints.last()) {
         (Some(s), Some(g)) => (s.as_slice(), g.as_slice()),
         _ => return Err("the joint path is empty".into()),
@@ -90,7 +102,7 @@ pub fn deliver(
             .map_err(|e| e.to_string())?;
         return finish(arm, model, &timed, (start, goal), &settings);
     }
-    for max_deviation in BLEND_DEVIATIONS {
+    for &max_deviation in deviations {
         let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {
             continue;
         };

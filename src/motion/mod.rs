@@ -11,6 +11,7 @@ pub mod endpoint;
 pub mod export;
 pub mod follow;
 pub mod jerk_timing;
+pub mod lin;
 pub mod phase;
 pub mod scurve;
 pub mod timing;

@@ -32,9 +32,10 @@ pub fn execute_spec(spec: &PlanSpec, control: &mut RunControl<'_>) -> Result<Pla
 fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> Result<PlanResult, PlanError> {
     let (request, valid) = (spec.request(), spec.resolved());
     let deadline = request.deadline_ms.map(|ms| started + Duration::from_millis(ms));
-    let mut result = match valid.mode {
-        Mode::Point => plan_point_mode(request, valid, control, started, deadline),
-        Mode::Arm => plan_arm_mode(request, valid, control, started, deadline),
+    let mut result = match (request.motion, valid.mode) {
+        (super::Motion::Lin, _) => super::lin::plan_lin(request, valid, started),
+        (_, Mode::Point) => plan_point_mode(request, valid, control, started, deadline),
+        (_, Mode::Arm) => plan_arm_mode(request, valid, control, started, deadline),
     }?;
     result.shapes = valid.solids.specs().to_vec();
     if !valid.scene_ignored.is_empty() {

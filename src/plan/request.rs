@@ -20,6 +20,17 @@ pub enum Mode {
     Arm,
 }
 
+/// How the tool moves from start to goal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Motion {
+    /// Point to point: the planner's path, timed in joint space (today's behaviour).
+    #[default]
+    Ptp,
+    /// Straight tool line from the start pose to the goal pose, orientation by slerp.
+    Lin,
+}
+
 /// A start or goal: a tool position (optionally with orientation), or a joint vector.
 /// Give exactly one of `position` or `joints`; `quaternion` goes with `position`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, ToSchema)]
@@ -126,6 +137,13 @@ pub struct PlanRequest {
     /// body, bodies joined by one joint, and the SRDF's disabled pairs.
     #[serde(default = "yes")]
     pub self_collision: bool,
+    /// `ptp` (default) or `lin`: the tool on the straight line start → goal, within 0.1 mm and
+    /// 0.1 mrad at every sample.
+    #[serde(default)]
+    pub motion: Motion,
+    /// Largest tool speed (mm/s) of a `lin` motion, in (0, 10,000].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tool_speed: Option<Real>,
 }
 
 fn default_population() -> usize {
@@ -171,6 +189,8 @@ impl Default for PlanRequest {
             limits: None,
             planning_scene: None,
             self_collision: true,
+            motion: Motion::Ptp,
+            max_tool_speed: None,
         }
     }
 }

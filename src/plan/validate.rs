@@ -13,6 +13,8 @@ use crate::scenarios;
 
 /// Smallest population a plan may ask for (an optimiser needs a flock to compare).
 pub const MIN_POPULATION: usize = 2;
+/// Largest `max_tool_speed` a request may ask for (mm/s).
+pub const MAX_TOOL_SPEED: Real = 10_000.0;
 
 /// A request after validation: everything resolved and checked.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -181,6 +183,11 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     fraction("acceleration_scaling", request.acceleration_scaling)?;
     if !request.dt.is_finite() || !(MIN_DT..=MAX_DT).contains(&request.dt) {
         return Err(PlanError::invalid("dt", format!("must be between {MIN_DT} and {MAX_DT} s, got {}", request.dt)));
+    }
+    if let Some(v) = request.max_tool_speed
+        && !(v.is_finite() && v > 0.0 && v <= MAX_TOOL_SPEED)
+    {
+        return Err(PlanError::invalid("max_tool_speed", format!("must be in (0, {MAX_TOOL_SPEED}] mm/s, got {v}")));
     }
     super::size::check_limits(request, &arm)?;
     let start_point = check_endpoint("start", &start, &arm)?;
