@@ -39,7 +39,7 @@ pub enum LinReason {
     JointLimit,
     /// The arm would hit an obstacle (or itself).
     Collision,
-    /// The start's IK branch ceases to exist along the line.
+    /// Following the line would end on another IK branch than the goal's (or jump branches).
     BranchChange,
 }
 
@@ -140,7 +140,16 @@ pub fn follow_line(arm: &ArmSpec, line: &Line, start: &[Real]) -> Result<(Vec<Re
     while t < 1.0 {
         let tb = (t + h).min(1.0);
         let seed = joints.last().map_or(start, Vec::as_slice).to_vec();
-        let q = solve_pose(arm, line, tb, &seed, branch)?;
+        let q = match solve_pose(arm, line, tb, &seed, branch) {
+            Ok(q) => q,
+            Err(e) => {
+                h *= 0.5;
+                if h < MIN_STEP {
+                    return Err(line.failure(e.reason, t, e.message));
+                }
+                continue;
+            }
+        };
         let mid: Vec<Real> = seed.iter().zip(&q).map(|(a, b)| 0.5 * (a + b)).collect();
         let (dp, dr) = line.deviation(&tool_pose(arm, &mid));
         let jump = seed.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
@@ -191,10 +200,14 @@ fn solve_pose(arm: &ArmSpec, line: &Line, t: Real, seed: &[Real], branch: Option
         ));
     }
     if branch.is_some() && !result.solutions.is_empty() {
+        // Closed-form branches only merge or vanish at singular configurations.
         return Err(line.failure(
-            LinReason::BranchChange,
+            LinReason::Singularity,
             t,
-            format!("the start's IK branch {} has no solution at {pct:.1} % of the line", branch.unwrap_or(0)),
+            format!(
+                "the start's IK branch {} ends (merges at a singularity) at {pct:.1} % of the line",
+                branch.unwrap_or(0)
+            ),
         ));
     }
     let why = result.unreachable.map_or_else(String::new, |u| u.message);
@@ -241,7 +254,11 @@ pub fn plan_lin(
     let (ts, joints) = follow_line(arm, line, start)?;
     if let Err((edge, check)) = certify_path(model, &MotionBound::new(arm), &joints) {
         let t = ts[edge];
-        return Err(line.failure(LinReason::Collision, t, format!("the arm would collide near {:.1} % of the line: {check:?}", 100.0 * t)));
+        return Err(line.failure(
+            LinReason::Collision,
+            t,
+            format!("the arm would collide near {:.1} % of the line: {check:?}", 100.0 * t),
+        ));
     }
     let mut vs = settings.velocity_scaling;
     let timing_failure = |m: String| line.failure(LinReason::Singularity, 0.0, m);

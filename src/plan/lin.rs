@@ -13,7 +13,7 @@ use crate::kinematics::tool_pose;
 use crate::math::{Iso3, Real, Vec3};
 use crate::motion::collision::CollisionModel;
 use crate::motion::endpoint::{orientation_of, quaternion, resolve_joints};
-use crate::motion::lin::{Line, LinFailure, LinReason, LinSettings, plan_lin as plan_line};
+use crate::motion::lin::{LinFailure, LinReason, LinSettings, Line, plan_lin as plan_line};
 
 /// Joints (rad) within which the line's last sample counts as the goal's joint vector.
 const GOAL_JOINT_MATCH: Real = 1e-3;
