@@ -179,3 +179,23 @@ fn a_bad_tool_speed_names_the_field() {
         }
     }
 }
+
+#[test]
+fn the_readme_example_ends_on_the_goal_joints() {
+    let arm = ArmSpec::paper();
+    let goal_q = [0.4, -1.1, 1.3, -0.5, 1.2, 0.3];
+    let (p, r) = fk(&arm, &goal_q);
+    let c = r.coords;
+    let pose =
+        Endpoint { position: Some([p.x, p.y, p.z]), quaternion: Some([c.x, c.y, c.z, c.w]), ..Endpoint::default() };
+    let request = PlanRequest {
+        max_tool_speed: Some(100.0),
+        ..lin_request(Endpoint { joints: Some(goal_q.to_vec()), ..Endpoint::default() })
+    };
+    let result = execute(&request, &mut RunControl::none()).expect("planned");
+    let traj = result.trajectory.expect("trajectory");
+    let peak = assert_on_line(&arm, &traj, &pose);
+    assert!(peak <= 100.0 * (1.0 + 1e-9), "tool speed {peak} mm/s");
+    let end = &traj.points[traj.points.len() - 1].positions;
+    assert!(end.iter().zip(&goal_q).all(|(a, b)| (a - b).abs() < 1e-3), "{end:?}");
+}
