@@ -131,3 +131,28 @@ fn the_default_spec_is_the_papers_experiment() {
     assert_eq!(parsed, BenchSpec { runs: 5, ..BenchSpec::default() });
     assert!(serde_json::from_str::<BenchSpec>(r#"{"rnus": 5}"#).is_err());
 }
+
+#[test]
+fn on_the_caller_every_run_happens_on_the_calling_thread_with_the_same_table() {
+    use eyrie::planning::bench::{Threads, run_bench_on};
+    let spec = small(&["paper/two"], &[Algorithm::Pso, Algorithm::De], 3);
+    let caller = std::thread::current().id();
+    let threads = std::sync::Mutex::new(Vec::new());
+    let report =
+        run_bench_on(Threads::Caller, &spec, None, &|_| threads.lock().unwrap().push(std::thread::current().id()))
+            .unwrap();
+    let threads = threads.into_inner().unwrap();
+    assert_eq!(threads.len(), 6);
+    assert!(threads.iter().all(|&t| t == caller), "a run left the calling thread");
+    assert_eq!(untimed(&report.rows), untimed(&in_pool(3, &spec).rows));
+}
+
+#[test]
+fn a_passed_deadline_stops_the_bench_with_timed_out() {
+    // 100 runs of 50 × 200 take seconds; 1 ms passes during the first run.
+    let spec = BenchSpec { deadline_ms: Some(1), ..small(&["paper/four"], &[Algorithm::Igeo], 100) };
+    let spec = BenchSpec { population: 50, iterations: 200, ..spec };
+    assert_eq!(run_bench(&spec, None, &|_| {}), Err(PlanError::TimedOut { deadline_ms: 1 }));
+    let zero = BenchSpec { deadline_ms: Some(0), ..spec };
+    assert!(matches!(zero.validate(), Err(PlanError::InvalidRequest { ref field, .. }) if field == "deadline_ms"));
+}

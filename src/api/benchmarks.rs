@@ -26,7 +26,12 @@ use crate::planning::bench::BenchSpec;
         (status = 429, description = "`OVERLOADED`; see `Retry-After`", body = ErrorBody,
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
         (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody)))]
-pub async fn submit(State(state): State<AppState>, ApiJson(spec): ApiJson<BenchSpec>) -> Result<Response, ApiError> {
+pub async fn submit(
+    State(state): State<AppState>,
+    ApiJson(mut spec): ApiJson<BenchSpec>,
+) -> Result<Response, ApiError> {
+    // A bench runs at most the server's maximum deadline (from its start), like a plan job.
+    spec.deadline_ms = Some(state.config.deadline_ms(spec.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
     spec.validate()?;
     // Refuse at once what would fail in the job: a Table 2 bench runs paper (point) scenarios.
     for (i, name) in spec.scenarios.iter().enumerate() {

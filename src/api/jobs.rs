@@ -26,7 +26,7 @@ use crate::jobs::{
     ListQuery,
 };
 use crate::plan::{PlanRequest, PlanSpec, execute_spec};
-use crate::planning::bench::{BenchProgress, run_bench};
+use crate::planning::bench::{BenchProgress, Threads, run_bench_on};
 use crate::planning::{Progress, RunControl};
 
 /// Default page size of `GET /v1/jobs`.
@@ -84,7 +84,7 @@ pub fn executor(metrics: Arc<Metrics>) -> Executor {
         JobSpec::Benchmark(bench) => {
             let per_run = bench.evaluations_per_run();
             let progress = |p: BenchProgress| ctx.record(p.completed, p.total, f64::NAN, per_run * p.completed as u64);
-            run_bench(bench, Some(ctx.cancel_flag()), &progress)
+            run_bench_on(Threads::Caller, bench, Some(ctx.cancel_flag()), &progress)
                 .map(|report| JobOutput::Benchmark(Box::new(report)))
                 .map_err(|e| ErrorDetail::from(&e))
         }

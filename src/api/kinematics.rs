@@ -15,7 +15,7 @@ use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::fk::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
 use crate::kinematics::{
-    ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
+    ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep_until, tool_pose,
 };
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
@@ -295,8 +295,10 @@ pub async fn workspace(
         return Err(ApiError::invalid(format!("point[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
     }
     let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
-    let report = state.on_pool(move || sweep(&arm, samples, seed, point)).await?;
-    report.map(Json).map_err(invalid)
+    let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
+    // `None` means the flag was raised: the deadline passed (or the client left) first.
+    let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
+    report.map_err(invalid)?.map(Json).ok_or_else(|| ApiError::timed_out(deadline_ms))
 }
 
 /// `POST /v1/kinematics/{fk,ik,workspace}`.

@@ -133,9 +133,19 @@ impl AppState {
     /// a full pool is `OVERLOADED`, a panic `INTERNAL`, no answer
     /// within the default deadline `TIMED_OUT`. Dropping the future raises the flag.
     pub async fn on_pool<T: Send + 'static>(&self, f: impl FnOnce() -> T + Send + 'static) -> Result<T, ApiError> {
+        self.on_pool_with(move |_| f()).await
+    }
+
+    /// [`AppState::on_pool`] for work that watches the flag raised when the answer is given up
+    /// (deadline passed or client gone), so it stops instead of holding its worker.
+    pub async fn on_pool_with<T: Send + 'static>(
+        &self,
+        f: impl FnOnce(&std::sync::atomic::AtomicBool) -> T + Send + 'static,
+    ) -> Result<T, ApiError> {
         let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
         let _cancel_on_drop = super::plan::CancelOnDrop(cancel.clone());
-        let answer = self.jobs.run_sync(cancel, f)?;
+        let flag = cancel.clone();
+        let answer = self.jobs.run_sync(cancel, move || f(&flag))?;
         let deadline_ms = self.config.default_deadline_ms.min(self.config.max_deadline_ms);
         match tokio::time::timeout(Duration::from_millis(deadline_ms), answer).await {
             Ok(done) => done.map_err(|_| ApiError::internal("a pool task panicked")),

@@ -71,6 +71,7 @@ impl BenchArgs {
             iterations: self.iterations,
             waypoints: self.waypoints,
             seed: self.seed,
+            deadline_ms: None,
         }
     }
 }

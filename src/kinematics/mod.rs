@@ -40,4 +40,4 @@ pub use ik::{IkMethod, IkResult, solve};
 pub use ik_types::{Branch, IkSolution, Unreachable, UnreachableCode};
 pub use reach::{ReachKind, ReachModel, ReachVerdict, reach_check};
 pub use robot::{PlacedShape, RobotLink, RobotModel, SelfContact};
-pub use workspace::{WorkspaceReport, sweep};
+pub use workspace::{WorkspaceReport, sweep, sweep_until};

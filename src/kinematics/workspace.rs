@@ -3,6 +3,8 @@
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -62,6 +64,18 @@ pub fn sweep(
     seed: u64,
     point: Option<[Real; 3]>,
 ) -> Result<WorkspaceReport, KinematicsError> {
+    let never = AtomicBool::new(false);
+    sweep_until(arm, samples, seed, point, &never).map(|r| r.expect("an unraised flag never stops the sweep"))
+}
+
+/// [`sweep`] that stops when `cancel` is raised (checked before every chunk): `Ok(None)`.
+pub fn sweep_until(
+    arm: &ArmSpec,
+    samples: usize,
+    seed: u64,
+    point: Option<[Real; 3]>,
+    cancel: &AtomicBool,
+) -> Result<Option<WorkspaceReport>, KinematicsError> {
     if samples == 0 || samples > MAX_WORKSPACE_SAMPLES {
         return Err(KinematicsError::field(
             "samples",
@@ -72,12 +86,17 @@ pub fn sweep(
     let shoulder = Vec3::from(model.shoulder());
     let sampler = Sampler::new(arm, shoulder);
     let chunks = samples.div_ceil(CHUNK);
-    let parts: Vec<Extremes> =
-        (0..chunks).into_par_iter().map(|c| sampler.run(chunk_seed(seed, c), CHUNK.min(samples - c * CHUNK))).collect();
+    let parts: Option<Vec<Extremes>> = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            (!cancel.load(Ordering::Relaxed)).then(|| sampler.run(chunk_seed(seed, c), CHUNK.min(samples - c * CHUNK)))
+        })
+        .collect();
+    let Some(parts) = parts else { return Ok(None) };
     let mut all = parts.into_iter();
     let first = all.next().unwrap_or_else(|| Extremes::empty(arm.dof()));
     let e = all.fold(first, Extremes::merge);
-    Ok(WorkspaceReport {
+    Ok(Some(WorkspaceReport {
         samples,
         seed,
         shoulder: shoulder.into(),
@@ -88,7 +107,7 @@ pub fn sweep(
         analytic_reach_shoulder_mm: model.reach(),
         analytic_reach_kind: model.kind(),
         point: point.map(|p| model.check(p)),
-    })
+    }))
 }
 
 /// Samples per parallel chunk; each chunk has its own generator, so the report does not
@@ -204,5 +223,15 @@ mod tests {
         assert!(sweep(&arm, 0, 0, None).is_err());
         let err = sweep(&arm, MAX_WORKSPACE_SAMPLES + 1, 0, None).expect_err("too many");
         assert!(err.to_string().starts_with("samples"));
+    }
+
+    #[test]
+    fn a_raised_flag_stops_the_sweep_without_a_report() {
+        let arm = ArmSpec::default();
+        let raised = AtomicBool::new(true);
+        assert!(sweep_until(&arm, MAX_WORKSPACE_SAMPLES, 0, None, &raised).expect("valid").is_none());
+        let lowered = AtomicBool::new(false);
+        let report = sweep_until(&arm, 2_000, 7, None, &lowered).expect("valid").expect("not cancelled");
+        assert_eq!(report, sweep(&arm, 2_000, 7, None).expect("valid"));
     }
 }

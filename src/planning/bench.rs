@@ -2,12 +2,13 @@
 //! on the point-path problem of section IV, summarised as best / worst / mean fitness (eq. 28),
 //! mean length (eq. 26), success rate (collision-free, eq. 27) and time per run.
 //!
-//! Runs spread over all cores (rayon). Run `r` of every cell uses the seed `seed + r`, the seed a
+//! `eyrie bench` spreads runs over all cores (rayon); a benchmark job runs them one after the
+//! other on its worker thread, so `--workers` bounds it. Run `r` of every cell uses the seed `seed + r`, the seed a
 //! plan request takes, so any run can be replayed with `eyrie plan` and the table is the same
 //! whatever the thread count (only `mean_ms` changes).
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -43,6 +44,11 @@ pub struct BenchSpec {
     pub waypoints: usize,
     /// Seed of run 0; run `r` uses `seed + r` (wrapping).
     pub seed: u64,
+    /// Wall-clock limit of the whole bench (ms), from its start; past it the bench stops with
+    /// `TIMED_OUT`. A job takes the server's maximum when absent and refuses one above it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 1)]
+    pub deadline_ms: Option<u64>,
 }
 
 impl Default for BenchSpec {
@@ -55,6 +61,7 @@ impl Default for BenchSpec {
             iterations: 200,
             waypoints: 3,
             seed: 0,
+            deadline_ms: None,
         }
     }
 }
@@ -148,6 +155,9 @@ impl BenchSpec {
                 return Err(PlanError::invalid(format!("algorithms[{i}]"), format!("{alg} is listed twice")));
             }
         }
+        if self.deadline_ms == Some(0) {
+            return Err(PlanError::invalid("deadline_ms", "must be at least 1 ms"));
+        }
         if !(1..=limits::MAX_BENCH_RUNS).contains(&self.runs) {
             return Err(PlanError::invalid(
                 "runs",
@@ -182,23 +192,23 @@ impl BenchSpec {
     }
 }
 
-/// One optimiser run of the bench, or `None` when cancelled.
+/// One optimiser run of the bench; `Err` with why it stopped early (cancel or deadline).
 fn one_run(
     problem: &PointProblem,
     optimizer: &dyn Optimizer,
     budget: &Budget,
     seed: u64,
     cancel: Option<&AtomicBool>,
-) -> Option<RunRecord> {
+) -> Result<RunRecord, StopReason> {
     let mut rng = StdRng::seed_from_u64(seed);
     let mut control = RunControl::new(cancel, None);
     let started = Instant::now();
     let outcome = optimizer.run(problem, budget, &mut rng, &mut control);
     let ms = started.elapsed().as_secs_f64() * 1e3;
-    if outcome.stop == StopReason::Cancelled {
-        return None;
+    if matches!(outcome.stop, StopReason::Cancelled | StopReason::Deadline) {
+        return Err(outcome.stop);
     }
-    Some(RunRecord {
+    Ok(RunRecord {
         fitness: problem.paper_fitness(&outcome.best),
         length: problem.length(&outcome.best),
         collision_free: problem.collision_free(&outcome.best),
@@ -207,16 +217,37 @@ fn one_run(
     })
 }
 
-/// Runs the bench: validates `spec`, builds each scenario's problem as a point-mode plan request
-/// would, and runs every scenario × algorithm × run over the rayon pool with the budget
-/// N·(T+1) evaluations. `progress` is called (from any thread) after every finished run.
-/// A raised `cancel` flag ends it with `PlanError::Cancelled`.
+/// Where the bench's runs execute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Threads {
+    /// Over the current rayon pool (`eyrie bench`).
+    Rayon,
+    /// One after the other on the calling thread (a job on the worker pool).
+    Caller,
+}
+
+/// Runs the bench over the rayon pool; see [`run_bench_on`].
 pub fn run_bench(
     spec: &BenchSpec,
     cancel: Option<&AtomicBool>,
     progress: &(dyn Fn(BenchProgress) + Sync),
 ) -> Result<BenchReport, PlanError> {
+    run_bench_on(Threads::Rayon, spec, cancel, progress)
+}
+
+/// Runs the bench: validates `spec`, builds each scenario's problem as a point-mode plan request
+/// would, and runs every scenario × algorithm × run on `threads` with the budget N·(T+1)
+/// evaluations. `progress` is called (from any thread) after every finished run. A raised
+/// `cancel` flag ends it with `PlanError::Cancelled`, `spec.deadline_ms` past with
+/// `PlanError::TimedOut` (the running optimisers stop at their next iteration).
+pub fn run_bench_on(
+    threads: Threads,
+    spec: &BenchSpec,
+    cancel: Option<&AtomicBool>,
+    progress: &(dyn Fn(BenchProgress) + Sync),
+) -> Result<BenchReport, PlanError> {
     spec.validate()?;
+    let deadline = spec.deadline_ms.map(|ms| Instant::now() + Duration::from_millis(ms));
     let problems = spec
         .scenarios
         .iter()
@@ -224,24 +255,37 @@ pub fn run_bench(
         .map(|(i, name)| bench_problem(i, name, spec))
         .collect::<Result<Vec<_>, _>>()?;
     let optimizers = spec.algorithms.iter().map(|&a| registry::optimizer(a)).collect::<Result<Vec<_>, _>>()?;
-    let budget =
-        Budget { max_evaluations: Some(spec.evaluations_per_run()), ..Budget::new(spec.population, spec.iterations) };
+    let budget = Budget {
+        max_evaluations: Some(spec.evaluations_per_run()),
+        deadline,
+        ..Budget::new(spec.population, spec.iterations)
+    };
     let total = spec.total_runs();
     let completed = AtomicUsize::new(0);
-    let records: Vec<Option<RunRecord>> = (0..total)
-        .into_par_iter()
-        .map(|task| {
-            let (cell, run) = (task / spec.runs, task % spec.runs);
-            let (s, a) = (cell / spec.algorithms.len(), cell % spec.algorithms.len());
-            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return None;
-            }
-            let record = one_run(&problems[s], optimizers[a].as_ref(), &budget, spec.run_seed(run), cancel)?;
-            progress(BenchProgress { completed: completed.fetch_add(1, Ordering::Relaxed) + 1, total });
-            Some(record)
-        })
-        .collect();
-    let records: Vec<RunRecord> = records.into_iter().collect::<Option<_>>().ok_or(PlanError::Cancelled)?;
+    let task = |task: usize| -> Result<RunRecord, StopReason> {
+        let (cell, run) = (task / spec.runs, task % spec.runs);
+        let (s, a) = (cell / spec.algorithms.len(), cell % spec.algorithms.len());
+        if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(StopReason::Cancelled);
+        }
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(StopReason::Deadline);
+        }
+        let record = one_run(&problems[s], optimizers[a].as_ref(), &budget, spec.run_seed(run), cancel)?;
+        progress(BenchProgress { completed: completed.fetch_add(1, Ordering::Relaxed) + 1, total });
+        Ok(record)
+    };
+    let records: Result<Vec<RunRecord>, StopReason> = match threads {
+        Threads::Rayon => (0..total).into_par_iter().map(task).collect(),
+        Threads::Caller => (0..total).map(task).collect(),
+    };
+    let records = records.map_err(|stop| {
+        if stop == StopReason::Deadline {
+            PlanError::TimedOut { deadline_ms: spec.deadline_ms.unwrap_or(0) }
+        } else {
+            PlanError::Cancelled
+        }
+    })?;
     let mut rows = Vec::new();
     let mut curves = Vec::new();
     for (cell, runs) in records.chunks(spec.runs).enumerate() {

@@ -1,0 +1,59 @@
+//! Issue 15's remaining findings: a benchmark job honours the server's maximum deadline and its
+//! own `deadline_ms`, and a workspace sweep whose answer was given up stops.
+
+mod api_support;
+
+use std::time::Duration;
+
+use axum::http::StatusCode;
+use eyrie::api::ServiceConfig;
+use serde_json::json;
+
+use api_support::{app_with, config, post, wait_busy, wait_finished};
+
+/// A bench of 100 runs × 50 × 200 on the hardest scenario: seconds of work.
+fn heavy_bench() -> serde_json::Value {
+    json!({ "scenarios": ["paper/four"], "algorithms": ["igeo"], "runs": 100, "population": 50, "iterations": 200 })
+}
+
+#[tokio::test]
+async fn a_benchmark_without_a_deadline_stops_at_the_servers_maximum() {
+    let (_, app) = app_with(ServiceConfig { max_deadline_ms: 50, ..config(1, 4) });
+    let answer = post(&app, "/v1/benchmarks", &heavy_bench()).await;
+    assert_eq!(answer.status, StatusCode::ACCEPTED, "{}", answer.text);
+    let job = wait_finished(&app, answer.body["id"].as_str().expect("id"), Duration::from_secs(30)).await;
+    assert_eq!((job["status"].as_str(), job["error"]["code"].as_str()), (Some("failed"), Some("TIMED_OUT")), "{job}");
+    assert_eq!(job["error"]["details"]["deadline_ms"], json!(50), "{job}");
+}
+
+#[tokio::test]
+async fn a_benchmark_honours_its_own_deadline_and_refuses_one_above_the_maximum() {
+    let (_, app) = app_with(ServiceConfig { max_deadline_ms: 60_000, ..config(1, 4) });
+    let mut spec = heavy_bench();
+    spec["deadline_ms"] = json!(20);
+    let answer = post(&app, "/v1/benchmarks", &spec).await;
+    assert_eq!(answer.status, StatusCode::ACCEPTED, "{}", answer.text);
+    let job = wait_finished(&app, answer.body["id"].as_str().expect("id"), Duration::from_secs(30)).await;
+    assert_eq!(job["error"]["code"], "TIMED_OUT", "{job}");
+    assert_eq!(job["error"]["details"]["deadline_ms"], json!(20), "{job}");
+
+    for (ms, why) in [(60_001, "above the maximum"), (0, "zero")] {
+        spec["deadline_ms"] = json!(ms);
+        let answer = post(&app, "/v1/benchmarks", &spec).await;
+        assert_eq!(answer.status, StatusCode::UNPROCESSABLE_ENTITY, "{why}: {}", answer.text);
+        assert_eq!((answer.code(), answer.field()), ("INVALID_REQUEST", "deadline_ms"), "{why}");
+    }
+}
+
+#[tokio::test]
+async fn a_benchmark_job_holds_one_worker_and_frees_it_when_it_ends() {
+    let (state, app) = app_with(ServiceConfig { max_deadline_ms: 60_000, ..config(1, 4) });
+    let mut spec = heavy_bench();
+    spec["deadline_ms"] = json!(200);
+    let answer = post(&app, "/v1/benchmarks", &spec).await;
+    assert_eq!(answer.status, StatusCode::ACCEPTED, "{}", answer.text);
+    let job = wait_finished(&app, answer.body["id"].as_str().expect("id"), Duration::from_secs(30)).await;
+    assert_eq!(job["error"]["code"], "TIMED_OUT", "{job}");
+    // Its runs ended with the job: the worker is free again.
+    wait_busy(&state, 0, Duration::from_secs(5)).await;
+}
