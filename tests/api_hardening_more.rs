@@ -57,3 +57,34 @@ async fn a_benchmark_job_holds_one_worker_and_frees_it_when_it_ends() {
     // Its runs ended with the job: the worker is free again.
     wait_busy(&state, 0, Duration::from_secs(5)).await;
 }
+
+#[tokio::test]
+async fn a_reflection_is_reported_as_such_not_as_an_orthonormality_error() {
+    let (_, app) = app_with(config(1, 2));
+    let reflection = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
+    let body = json!({ "pose": { "position": [300.0, 100.0, 400.0], "rotation": reflection } });
+    let answer = post(&app, "/v1/kinematics/ik", &body).await;
+    assert_eq!(answer.status, StatusCode::UNPROCESSABLE_ENTITY, "{}", answer.text);
+    assert_eq!(answer.field(), "pose.rotation");
+    let message = answer.body["error"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("reflection") && message.contains("det R = -1"), "{message}");
+}
+
+#[tokio::test]
+async fn min_clearance_is_null_without_obstacles_and_a_number_with_them() {
+    let (_, app) = app_with(config(1, 4));
+    let free = json!({ "start": { "position": [300.0, 0.0, 400.0] }, "goal": { "position": [0.0, 300.0, 400.0] },
+        "population": 10, "iterations": 10 });
+    let answer = post(&app, "/v1/plan", &free).await;
+    assert_eq!(answer.status, StatusCode::OK, "{}", answer.text);
+    assert_eq!(answer.body["path"]["min_clearance"], serde_json::Value::Null, "{}", answer.text);
+    let arm = json!({ "arm": "ur5", "mode": "arm", "iterations": 10, "population": 10,
+        "start": {"joints": [0.0, -1.2, 1.0, -1.4, -1.57, 0.0]}, "goal": {"joints": [1.2, -1.0, 0.8, -1.3, -1.57, 0.0]} });
+    let answer = post(&app, "/v1/plan", &arm).await;
+    assert_eq!(answer.status, StatusCode::OK, "{}", answer.text);
+    assert_eq!(answer.body["path"]["min_clearance"], serde_json::Value::Null, "{}", answer.text);
+    assert_eq!(answer.body["trajectory"]["min_clearance"], serde_json::Value::Null, "{}", answer.text);
+    let paper = post(&app, "/v1/plan", &api_support::quick_plan("paper/one", 1)).await;
+    assert_eq!(paper.status, StatusCode::OK, "{}", paper.text);
+    assert!(paper.body["path"]["min_clearance"].as_f64().is_some_and(|c| c < 1e300), "{}", paper.text);
+}

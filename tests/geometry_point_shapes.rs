@@ -162,7 +162,7 @@ fn plans_among_every_shape_are_collision_free_under_a_dense_independent_check() 
 fn clearance_is_kept_from_a_box() {
     let obstacles = scene(ShapeKind::Box);
     let result = plan(obstacles.clone(), 15.0);
-    assert!(result.path.collision_free && result.path.min_clearance >= 0.0);
+    assert!(result.path.collision_free && result.path.min_clearance.is_some_and(|c| c >= 0.0));
     // A point 15 mm off the box surface is inside the box grown by 15 mm (Minkowski sum, rounded
     // at the edges): the dense check of the grown box with sharp corners is conservative only
     // on faces, so check the faces' slabs.

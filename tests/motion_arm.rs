@@ -117,7 +117,7 @@ fn all_eight_arm_scenarios_are_solved_collision_free_within_limits() {
         }
         assert!(worst > 0.0, "{}: a link capsule reaches {worst} mm into a sphere", s.name);
         assert!(result.path.collision_free && result.path.joints.is_some(), "{}", s.name);
-        assert!(traj.min_clearance > 0.0, "{}", s.name);
+        assert!(traj.min_clearance.is_some_and(|c| c > 0.0), "{}", s.name);
     }
 }
 

@@ -84,7 +84,7 @@ fn a_plan_reports_both_paths_and_its_budget() {
     assert_eq!(r.evaluations, 20 * 31);
     assert_eq!(r.convergence.len(), 30);
     assert_eq!(r.optimizer_path.points.len(), 5);
-    assert!(r.path.collision_free && r.path.min_clearance > 0.0);
+    assert!(r.path.collision_free && r.path.min_clearance.is_some_and(|c| c > 0.0));
     assert!(r.path.length <= r.optimizer_path.length || !r.optimizer_path.collision_free);
     assert_eq!(
         r.fitness,

@@ -154,10 +154,17 @@ impl PoseInput {
             (Some(rows), None) => {
                 let m = Mat3::from_fn(|r, c| rows[r][c]);
                 let off = (m.transpose() * m - Mat3::identity()).abs().max();
-                if !off.is_finite() || off > 1e-6 || m.determinant() <= 0.0 {
+                let det = m.determinant();
+                if !off.is_finite() || off > 1e-6 {
                     return Err(ApiError::invalid(
                         "pose.rotation",
                         format!("must be a rotation matrix, |RᵀR − I| = {off:.2e}"),
+                    ));
+                }
+                if det <= 0.0 {
+                    return Err(ApiError::invalid(
+                        "pose.rotation",
+                        format!("must be a rotation matrix, this is a reflection (det R = {det:.6})"),
                     ));
                 }
                 UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m))

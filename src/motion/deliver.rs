@@ -62,7 +62,7 @@ fn finish(
     let jerk: Option<Vec<Real>> =
         arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * settings.acceleration_scaling).collect());
     verify_clock(&trajectory, dt, jerk.as_deref()).map_err(|e| format!("trajectory verification failed: {e}"))?;
-    trajectory.min_clearance = if min.is_finite() { min } else { Real::MAX };
+    trajectory.min_clearance = min.is_finite().then_some(min);
     let mut pts = Vec::new();
     let tool_path = trajectory.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect();
     Ok(Delivered { trajectory, tool_path, dt, timing: timed.method(), motion_times: timed.motion_times() })

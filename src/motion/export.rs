@@ -91,7 +91,7 @@ mod tests {
             joint_names: (1..=dof).map(|i| format!("j{i}")).collect(),
             points: vec![point(0.0, 0.0), point(0.008, 0.25)],
             duration: 0.008,
-            min_clearance: 1.0,
+            min_clearance: Some(1.0),
         }
     }
 

@@ -352,7 +352,7 @@ impl TimedPath {
             last.velocities.iter_mut().for_each(|v| *v = 0.0);
             last.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
-        let trajectory = Trajectory { joint_names, points, duration: clock, min_clearance: Real::INFINITY };
+        let trajectory = Trajectory { joint_names, points, duration: clock, min_clearance: None };
         (trajectory, dt)
     }
 }

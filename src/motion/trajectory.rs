@@ -28,6 +28,6 @@ pub struct Trajectory {
     /// Total duration (s).
     pub duration: Real,
     /// Smallest distance from any link capsule to any sphere surface over the whole motion,
-    /// less the clearance (mm).
-    pub min_clearance: Real,
+    /// less the clearance (mm); `null` when there is no obstacle.
+    pub min_clearance: Option<Real>,
 }

@@ -43,7 +43,7 @@ fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance
     PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
         length: polyline_length(&tool_points(model, joints, 2.0)),
-        min_clearance: if min_clearance.is_finite() { min_clearance } else { Real::MAX },
+        min_clearance: min_clearance.is_finite().then_some(min_clearance),
         collision_free: free,
         joints: Some(joints.to_vec()),
     }

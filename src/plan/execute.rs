@@ -85,8 +85,8 @@ pub fn path_report(problem: &PointProblem, points: &[P3]) -> PathReport {
     PathReport {
         points: points.to_vec(),
         length: p.length(&inner),
-        // No spheres: nothing to hit; JSON has no infinity, so report the largest finite number.
-        min_clearance: if min_clearance.is_finite() { min_clearance } else { Real::MAX },
+        // No spheres: nothing to hit, no clearance to report.
+        min_clearance: min_clearance.is_finite().then_some(min_clearance),
         collision_free: p.collision_free(&inner),
         joints: None,
     }
@@ -143,7 +143,10 @@ fn plan_point_mode(
     };
     if !path.collision_free {
         return Err(PlanError::PlanningFailed {
-            message: format!("the best path found comes {:.3} mm too close to a sphere", -path.min_clearance),
+            message: format!(
+                "the best path found comes {:.3} mm too close to a sphere",
+                -path.min_clearance.unwrap_or_default()
+            ),
             details: serde_json::json!({
                 "min_clearance_mm": path.min_clearance,
                 "length_mm": path.length,

@@ -17,8 +17,9 @@ pub struct PathReport {
     /// Polyline length (mm), eq. (26).
     pub length: Real,
     /// Smallest distance from the path (point mode) or any link capsule (arm mode) to any
-    /// sphere surface, less the clearance (mm); negative means penetration.
-    pub min_clearance: Real,
+    /// sphere surface, less the clearance (mm); negative means penetration; `null` when there
+    /// is no obstacle.
+    pub min_clearance: Option<Real>,
     /// True when no segment comes closer to a sphere than radius + clearance, eq. (27).
     pub collision_free: bool,
     /// Joint waypoints (rad), in arm mode and when the arm followed the path.

@@ -12,6 +12,7 @@ use super::projection::View;
 use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
 use crate::geometry::Sphere;
 use crate::geometry::obstacle::Built;
+use crate::math::Real;
 use crate::plan::{Mode, PathReport, PlanResult};
 
 /// Figure size (px).
@@ -105,14 +106,20 @@ fn title(result: &PlanResult, spheres: usize) -> String {
     let algorithm = result.algorithm.as_str().to_uppercase();
     match result.mode {
         Mode::Point => format!(
-            "{algorithm} path among {spheres} sphere(s): {:.1} mm, {verdict}, min. clearance {:.2} mm",
-            report.length, report.min_clearance
+            "{algorithm} path among {spheres} sphere(s): {:.1} mm, {verdict}{}",
+            report.length,
+            clearance(report.min_clearance)
         ),
         Mode::Arm => format!(
-            "{algorithm} arm-mode plan among {spheres} sphere(s): links {verdict}, min. clearance {:.2} mm",
-            report.min_clearance
+            "{algorithm} arm-mode plan among {spheres} sphere(s): links {verdict}{}",
+            clearance(report.min_clearance)
         ),
     }
+}
+
+/// The title's clearance part; nothing without obstacles.
+fn clearance(min: Option<Real>) -> String {
+    min.map(|c| format!(", min. clearance {c:.2} mm")).unwrap_or_default()
 }
 
 /// Draws `result`'s paths among `spheres` as SVG: four panels and a legend.

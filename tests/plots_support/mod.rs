@@ -78,7 +78,7 @@ pub fn plan_result(
     let report = |points: Vec<[f64; 3]>| PathReport {
         length: length(&points),
         points,
-        min_clearance: 5.0,
+        min_clearance: Some(5.0),
         collision_free: true,
         joints: None,
     };
@@ -126,6 +126,6 @@ pub fn quintic_trajectory(joints: usize, samples: usize) -> Trajectory {
         joint_names: (1..=joints).map(|j| format!("joint_{j}")).collect(),
         points,
         duration,
-        min_clearance: 10.0,
+        min_clearance: Some(10.0),
     }
 }
