@@ -88,3 +88,24 @@ async fn min_clearance_is_null_without_obstacles_and_a_number_with_them() {
     assert_eq!(paper.status, StatusCode::OK, "{}", paper.text);
     assert!(paper.body["path"]["min_clearance"].as_f64().is_some_and(|c| c < 1e300), "{}", paper.text);
 }
+
+#[tokio::test]
+async fn an_unusable_request_id_is_replaced_by_a_fresh_uuid_and_a_usable_one_is_kept() {
+    use axum::body::Body;
+    use axum::http::Request;
+    use tower::ServiceExt;
+    let (_, app) = app_with(config(1, 2));
+    let echoed = |id: String| {
+        let app = app.clone();
+        async move {
+            let request = Request::get("/healthz").header("x-request-id", id).body(Body::empty()).expect("valid");
+            let response = app.oneshot(request).await.expect("infallible");
+            response.headers().get("x-request-id").map(|v| v.to_str().expect("ascii").to_owned())
+        }
+    };
+    assert_eq!(echoed("client-42.a:b".into()).await.as_deref(), Some("client-42.a:b"));
+    for bad in ["x".repeat(100_000), "has space".into(), "quote\"<tag>".into()] {
+        let id = echoed(bad.clone()).await.expect("an id is always sent");
+        assert!(uuid::Uuid::parse_str(&id).is_ok(), "{} chars → {id}", bad.len());
+    }
+}

@@ -17,6 +17,7 @@ pub mod metrics;
 pub mod openapi;
 pub mod plan;
 pub mod plots;
+pub mod request_id;
 pub mod scenarios;
 pub mod server;
 pub mod state;
@@ -139,5 +140,7 @@ pub fn app(state: AppState) -> Router {
             tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %id)
         }))
         .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
+        // Before the id is set: an unusable client id is dropped and replaced by a UUID.
+        .layer(middleware::from_fn(request_id::sanitize))
         .with_state(state)
 }
