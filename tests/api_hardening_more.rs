@@ -109,3 +109,23 @@ async fn an_unusable_request_id_is_replaced_by_a_fresh_uuid_and_a_usable_one_is_
         assert!(uuid::Uuid::parse_str(&id).is_ok(), "{} chars → {id}", bad.len());
     }
 }
+
+#[tokio::test]
+async fn a_huge_input_is_not_echoed_back_in_full() {
+    let (_, app) = app_with(config(1, 2));
+    let name = "n".repeat(200_000);
+    let digits = format!("1{}", "0".repeat(400));
+    let cases = [
+        ("/v1/plan", format!(r#"{{"scenario": "{name}"}}"#)),
+        ("/v1/benchmarks", format!(r#"{{"scenarios": ["{name}"]}}"#)),
+        ("/v1/plan", format!(r#"{{"scenario": "paper/one", "population": {digits}}}"#)),
+    ];
+    for (uri, body) in cases {
+        let answer =
+            api_support::send_raw(&app, axum::http::Method::POST, uri, Some("application/json"), body.into_bytes())
+                .await;
+        assert_eq!(answer.status, axum::http::StatusCode::UNPROCESSABLE_ENTITY, "{uri}");
+        assert!(!answer.code().is_empty(), "{uri}: {}", &answer.text[..answer.text.len().min(300)]);
+        assert!(answer.text.len() < 2_500, "{uri}: {} bytes echoed", answer.text.len());
+    }
+}

@@ -2,6 +2,7 @@
 //! replicas.
 
 pub mod backend;
+pub mod bounded_text;
 pub mod memory;
 pub mod model;
 pub mod pool;

@@ -96,10 +96,15 @@ impl JobProgress {
 pub struct ErrorDetail {
     /// Machine-readable code.
     pub code: ErrorCode,
-    /// What went wrong, for humans.
+    /// What went wrong, for humans; a long quoted input is cut (`jobs::bounded_text`).
+    #[serde(serialize_with = "super::bounded_text::serialize")]
     pub message: String,
     /// JSON path of the request field at fault, e.g. `obstacles[2].radius`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "super::bounded_text::serialize_option"
+    )]
     pub field: Option<String>,
     /// Machine-readable numbers about the failure.
     #[serde(default, skip_serializing_if = "Option::is_none")]
