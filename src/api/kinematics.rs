@@ -15,7 +15,7 @@ use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::fk::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
 use crate::kinematics::{
-    ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep, tool_pose,
+    ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep_until, tool_pose,
 };
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
@@ -154,10 +154,17 @@ impl PoseInput {
             (Some(rows), None) => {
                 let m = Mat3::from_fn(|r, c| rows[r][c]);
                 let off = (m.transpose() * m - Mat3::identity()).abs().max();
-                if !off.is_finite() || off > 1e-6 || m.determinant() <= 0.0 {
+                let det = m.determinant();
+                if !off.is_finite() || off > 1e-6 {
                     return Err(ApiError::invalid(
                         "pose.rotation",
                         format!("must be a rotation matrix, |RᵀR − I| = {off:.2e}"),
+                    ));
+                }
+                if det <= 0.0 {
+                    return Err(ApiError::invalid(
+                        "pose.rotation",
+                        format!("must be a rotation matrix, this is a reflection (det R = {det:.6})"),
                     ));
                 }
                 UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m))
@@ -295,8 +302,10 @@ pub async fn workspace(
         return Err(ApiError::invalid(format!("point[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
     }
     let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
-    let report = state.on_pool(move || sweep(&arm, samples, seed, point)).await?;
-    report.map(Json).map_err(invalid)
+    let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
+    // `None` means the flag was raised: the deadline passed (or the client left) first.
+    let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
+    report.map_err(invalid)?.map(Json).ok_or_else(|| ApiError::timed_out(deadline_ms))
 }
 
 /// `POST /v1/kinematics/{fk,ik,workspace}`.
