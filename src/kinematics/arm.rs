@@ -266,19 +266,25 @@ impl ArmSpec {
     /// Checks a joint vector: right length, finite, within the limits.
     pub fn validate_joints(&self, field: &str, q: &[Real]) -> Result<(), KinematicsError> {
         same_len(field, q.len(), self.dof())?;
-        for (i, (&v, l)) in q.iter().zip(&self.joint_limits).enumerate() {
-            if !v.is_finite() {
-                return Err(KinematicsError::field(format!("{field}[{i}]"), "must be a finite number"));
-            }
-            if v < l.min || v > l.max {
-                return Err(KinematicsError::field(
-                    format!("{field}[{i}]"),
-                    format!("{v} rad is outside the joint limits [{}, {}]", l.min, l.max),
-                ));
-            }
-        }
-        Ok(())
+        check_joint_values(field, q, &self.joint_limits)
     }
+}
+
+/// Checks that every joint value of `q` (rad) is finite and within its limit; `field` is the
+/// JSON path of `q`. The caller has checked that `q` has one value per limit.
+pub(crate) fn check_joint_values(field: &str, q: &[Real], limits: &[JointLimit]) -> Result<(), KinematicsError> {
+    for (i, (&v, l)) in q.iter().zip(limits).enumerate() {
+        if !v.is_finite() {
+            return Err(KinematicsError::field(format!("{field}[{i}]"), "must be a finite number"));
+        }
+        if v < l.min || v > l.max {
+            return Err(KinematicsError::field(
+                format!("{field}[{i}]"),
+                format!("{v} rad is outside the joint limits [{}, {}]", l.min, l.max),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn length(field: &str, v: Real) -> Result<(), KinematicsError> {

@@ -176,18 +176,7 @@ impl RobotModel {
                 format!("must have one entry per joint ({}), got {}", self.dof(), q.len()),
             ));
         }
-        for (i, (&v, l)) in q.iter().zip(&self.joint_limits).enumerate() {
-            if !v.is_finite() {
-                return Err(KinematicsError::field(format!("{field}[{i}]"), "must be a finite number"));
-            }
-            if v < l.min || v > l.max {
-                return Err(KinematicsError::field(
-                    format!("{field}[{i}]"),
-                    format!("{v} rad is outside the joint limits [{}, {}]", l.min, l.max),
-                ));
-            }
-        }
-        Ok(())
+        super::arm::check_joint_values(field, q, &self.joint_limits)
     }
 
     /// Index of the link called `name`.

@@ -1,10 +1,7 @@
 //! SRDF parsing: planning groups given as chains, and the link pairs whose collisions are
 //! disabled (`<disable_collisions link1 link2>`).
 
-use roxmltree::Document;
-
 use super::KinematicsError;
-use super::urdf::MAX_URDF_BYTES;
 
 /// Most disabled pairs in one SRDF.
 pub const MAX_DISABLED_PAIRS: usize = 10_000;
@@ -33,14 +30,8 @@ fn err(message: impl Into<String>) -> KinematicsError {
 
 /// Parses SRDF text.
 pub fn parse(text: &str) -> Result<Srdf, KinematicsError> {
-    if text.len() > MAX_URDF_BYTES {
-        return Err(err(format!("is {} bytes, more than the {MAX_URDF_BYTES} allowed", text.len())));
-    }
-    let doc = Document::parse(text).map_err(|e| err(format!("malformed XML: {e}")))?;
+    let doc = super::urdf::robot_document(text, err)?;
     let robot = doc.root_element();
-    if !robot.has_tag_name("robot") {
-        return Err(err(format!("the root element must be <robot>, got <{}>", robot.tag_name().name())));
-    }
     let mut srdf = Srdf::default();
     for node in robot.children().filter(|n| n.is_element()) {
         match node.tag_name().name() {

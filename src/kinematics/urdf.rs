@@ -266,8 +266,9 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, Kine
     })
 }
 
-/// Parses URDF text into a checked tree: unique names, existing links, one root, no loop.
-pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
+/// Parses a `<robot>` XML document (URDF or SRDF) of at most [`MAX_URDF_BYTES`]; `err` names
+/// the request field in the error.
+pub(crate) fn robot_document(text: &str, err: fn(String) -> KinematicsError) -> Result<Document<'_>, KinematicsError> {
     if text.len() > MAX_URDF_BYTES {
         return Err(err(format!("is {} bytes, more than the {MAX_URDF_BYTES} allowed", text.len())));
     }
@@ -276,6 +277,13 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
     if !robot.has_tag_name("robot") {
         return Err(err(format!("the root element must be <robot>, got <{}>", robot.tag_name().name())));
     }
+    Ok(doc)
+}
+
+/// Parses URDF text into a checked tree: unique names, existing links, one root, no loop.
+pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
+    let doc = robot_document(text, err)?;
+    let robot = doc.root_element();
     let mut links = Vec::new();
     let mut collisions = 0usize;
     for node in robot.children().filter(|n| n.has_tag_name("link")) {
