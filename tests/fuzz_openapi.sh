@@ -48,6 +48,9 @@ if [ -z "$BASE" ]; then
   done
 fi
 
+# One schemathesis worker: with two threads, hypothesis's lambda descriptions race in CPython
+# 3.11's ast.parse ("SystemError: AST constructor recursion depth mismatch"), a runtime error
+# of the tool, not of the service.
 echo "fuzzing $BASE (max $MAX_EXAMPLES examples per operation, $MAX_SECONDS s)"
 PYTHONPATH="$ROOT/tests${PYTHONPATH:+:$PYTHONPATH}" SCHEMATHESIS_HOOKS=fuzz_hooks \
   timeout $((MAX_SECONDS + 120)) "$VENV/bin/schemathesis" run "$BASE/openapi.json" \
@@ -59,6 +62,6 @@ PYTHONPATH="$ROOT/tests${PYTHONPATH:+:$PYTHONPATH}" SCHEMATHESIS_HOOKS=fuzz_hook
   --max-examples "$MAX_EXAMPLES" \
   --max-time "$MAX_SECONDS" \
   --request-timeout 15 \
-  --workers 2 \
+  --workers 1 \
   --suppress-health-check all \
   --seed 1

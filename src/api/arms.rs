@@ -138,7 +138,9 @@ pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) ->
         (status = 413, description = "Body over the limit", body = ErrorBody),
         (status = 415, description = "Not `application/json`", body = ErrorBody),
         (status = 422, description = "`INVALID_REQUEST`: a bad name, a bad robot (the message says what), or the store is full", body = ErrorBody),
-        (status = 429, description = "`OVERLOADED`", body = ErrorBody)))]
+        (status = 429, description = "`OVERLOADED`", body = ErrorBody),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
+        (status = 504, description = "`TIMED_OUT`: no worker was free before the default deadline", body = ErrorBody)))]
 pub async fn put(
     State(state): State<AppState>,
     Path(name): Path<String>,

@@ -92,7 +92,10 @@ pub struct FkResponse {
         (status = 401, description = "Token missing or wrong (when the server has one)", body = ErrorBody),
         (status = 413, description = "Body over the limit", body = ErrorBody),
         (status = 415, description = "Not `application/json`", body = ErrorBody),
-        (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody)))]
+        (status = 422, description = "`INVALID_REQUEST`: a field is wrong; `field` names it", body = ErrorBody),
+        (status = 429, description = "`OVERLOADED` (a URDF arm is built on the worker pool)", body = ErrorBody),
+        (status = 503, description = "`OVERLOADED`: shutting down", body = ErrorBody),
+        (status = 504, description = "`TIMED_OUT`: no worker was free before the default deadline", body = ErrorBody)))]
 pub async fn fk(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<FkRequest>,
