@@ -36,8 +36,6 @@ CROSS_FIELD_RULES = [
     ("a named arm must exist (registered at run time)", r"arm", r"no (registered )?arm|unknown arm|not a known arm"),
     ("a built-in arm cannot be removed (the path parameter's `not` says so; the stateful phase reuses names it saw)",
      r"^name$", r"built-in arm"),
-    ("a URDF robot plans in arm mode, one move at a time (point mode, lin, segments need a D-H arm)",
-     r"^(mode|motion|segments)$", r"URDF arm plans in arm mode|need a D-H arm"),
     ("URDF/SRDF text must describe a robot", r"arm|urdf|srdf", r"urdf|srdf|robot|xml|<"),
     ("deadline within this server's maximum (the document gives the default maximum)", r"deadline_ms", r"server's maximum"),
     ("distinct joint names", r"joint_names", r"already the name"),

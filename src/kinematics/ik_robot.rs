@@ -2,6 +2,7 @@
 //! form needs a D-H arm of the UR pattern, so `analytic` is refused here.
 
 use super::KinematicsError;
+use super::arm::JointLimit;
 use super::ik::{IkMethod, IkResult};
 use super::ik_numeric::{NumericIk, NumericOptions};
 use super::robot::RobotModel;
@@ -9,6 +10,9 @@ use crate::math::{Iso3, Real};
 
 /// Wall-clock budget of one URDF-arm IK solve (ms).
 pub const ROBOT_IK_TIMEOUT_MS: u64 = 50;
+
+/// Joint limits of ±4π (rad): wide enough for any joint to reach any angle twice.
+pub const FREE_JOINT: JointLimit = JointLimit { min: -2.0 * std::f64::consts::TAU, max: 2.0 * std::f64::consts::TAU };
 
 /// Every solution found for the flange pose `target` (mm); `seed` (rad) starts the search.
 pub fn solve_robot(
@@ -30,13 +34,28 @@ pub fn solve_robot(
     if !finite {
         return Err(KinematicsError::field("target", "position and orientation must be finite"));
     }
+    Ok(solve_within(robot, &robot.joint_limits, target, seed))
+}
+
+/// [`solve_robot`] with every joint free over ±4π: tells a joint limit from a pose out of
+/// reach. `seed` (rad) need not lie within the robot's limits.
+pub fn solve_robot_unlimited(
+    robot: &RobotModel,
+    target: &Iso3,
+    seed: Option<&[Real]>,
+) -> Result<IkResult, KinematicsError> {
+    let free = vec![FREE_JOINT; robot.dof()];
+    Ok(solve_within(robot, &free, target, seed))
+}
+
+fn solve_within(robot: &RobotModel, limits: &[JointLimit], target: &Iso3, seed: Option<&[Real]>) -> IkResult {
     let options =
         NumericOptions { timeout: std::time::Duration::from_millis(ROBOT_IK_TIMEOUT_MS), ..NumericOptions::default() };
-    let out = NumericIk::for_chain(&robot.chain, &robot.joint_limits).solve(target, seed, &options);
-    Ok(IkResult {
+    let out = NumericIk::for_chain(&robot.chain, limits).solve(target, seed, &options);
+    IkResult {
         method: IkMethod::Numeric,
         solutions: out.solution.into_iter().collect(),
         singular: false,
         unreachable: out.unreachable,
-    })
+    }
 }

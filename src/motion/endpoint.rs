@@ -4,9 +4,9 @@
 use serde_json::json;
 
 use super::MotionError;
+pub use super::arm_kinematics::Kinematics;
 use super::collision::CollisionModel;
-use crate::kinematics::ik_robot::solve_robot;
-use crate::kinematics::{ArmSpec, IkMethod, PlanRobot, UnreachableCode, ik, tool_pose};
+use crate::kinematics::UnreachableCode;
 use crate::math::{Iso3, Real, UnitQuat, Vec3};
 use crate::vocabulary::Endpoint;
 
@@ -18,22 +18,6 @@ pub const DEFAULT_QUATERNION: [Real; 4] = [1.0, 0.0, 0.0, 0.0];
 pub fn quaternion(q: [Real; 4]) -> UnitQuat {
     let [x, y, z, w] = q;
     UnitQuat::new_normalize(nalgebra::Quaternion::new(w, x, y, z))
-}
-
-/// The kinematics an endpoint is solved with: a D-H arm (closed form where it applies) or a
-/// URDF arm's chain (numerical IK).
-#[derive(Debug, Clone, Copy)]
-pub enum Kinematics<'a> {
-    /// A D-H arm.
-    Dh(&'a ArmSpec),
-    /// A URDF arm.
-    Robot(&'a PlanRobot),
-}
-
-impl<'a> From<&'a ArmSpec> for Kinematics<'a> {
-    fn from(arm: &'a ArmSpec) -> Self {
-        Self::Dh(arm)
-    }
 }
 
 /// The joint vector (rad) of endpoint `which` (`start` or `goal`). A pose is solved by IK with
@@ -48,20 +32,14 @@ pub fn resolve_joints<'a>(
 ) -> Result<Vec<Real>, MotionError> {
     let kin = kin.into();
     if let Some(q) = &endpoint.joints {
-        match kin {
-            Kinematics::Dh(arm) => arm.validate_joints(&format!("{which}.joints"), q)?,
-            Kinematics::Robot(r) => r.model().validate_joints(&format!("{which}.joints"), q)?,
-        }
+        kin.validate_joints(&format!("{which}.joints"), q)?;
         return Ok(q.clone());
     }
     let position = endpoint.position.ok_or_else(|| MotionError::invalid(which, "needs `joints` or `position`"))?;
     let rotation =
         endpoint.quaternion.map(quaternion).or(orientation).unwrap_or_else(|| quaternion(DEFAULT_QUATERNION));
     let target = Iso3::from_parts(Vec3::from(position).into(), rotation);
-    let result = match kin {
-        Kinematics::Dh(arm) => ik::solve(arm, &target, seed, IkMethod::Auto)?,
-        Kinematics::Robot(r) => solve_robot(r.model(), &target, seed, IkMethod::Numeric)?,
-    };
+    let result = kin.solve(&target, seed)?;
     if result.solutions.is_empty() {
         let why = result.unreachable;
         let (message, details) = why.as_ref().map_or_else(
@@ -83,8 +61,5 @@ pub fn resolve_joints<'a>(
 
 /// The tool orientation of joint vector `q` (rad).
 pub fn orientation_of<'a>(kin: impl Into<Kinematics<'a>>, q: &[Real]) -> UnitQuat {
-    match kin.into() {
-        Kinematics::Dh(arm) => tool_pose(arm, q).rotation,
-        Kinematics::Robot(r) => r.flange(q).isometry().rotation,
-    }
+    kin.into().tool_pose(q).rotation
 }

@@ -8,9 +8,9 @@ use serde_json::json;
 use super::certificate::{MotionBound, certify_path};
 use super::collision::CollisionModel;
 use super::deliver::{Delivered, deliver};
-use super::endpoint::{DEFAULT_QUATERNION, orientation_of, quaternion};
+use super::endpoint::{DEFAULT_QUATERNION, Kinematics, orientation_of, quaternion};
 use crate::geometry::Sphere;
-use crate::kinematics::{ArmSpec, IkMethod, ReachModel, ik};
+use crate::kinematics::{ArmSpec, ReachModel};
 use crate::math::{Iso3, Real, Vec3};
 use crate::vocabulary::{Endpoint, Warning};
 
@@ -57,12 +57,13 @@ pub fn follow_point_path(
     settings: &FollowSettings,
 ) -> Result<FollowedMotion, Warning> {
     let model = CollisionModel::new(arm, obstacles, settings.clearance);
-    follow_point_path_among(arm, points, start, goal, &model, settings)
+    follow_point_path_among((arm, arm.into()), points, start, goal, &model, settings)
 }
 
-/// As [`follow_point_path`], with the collision model given (spheres and any other solids).
+/// As [`follow_point_path`], with the collision model given (spheres and any other solids)
+/// and the kinematics `kin` (a D-H arm or a URDF chain) timed within `arm`'s limits.
 pub fn follow_point_path_among(
-    arm: &ArmSpec,
+    (arm, kin): (&ArmSpec, Kinematics<'_>),
     points: &[[Real; 3]],
     start: &Endpoint,
     goal: &Endpoint,
@@ -72,20 +73,23 @@ pub fn follow_point_path_among(
     let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
         return Err(warning("NO_TRAJECTORY", "the path is empty".into(), json!(null)));
     };
-    let reach = ReachModel::new(arm);
-    for (code, p) in [("START_UNREACHABLE", first), ("GOAL_UNREACHABLE", last)] {
-        let verdict = reach.check(p);
-        if !verdict.within_reach {
-            let details = serde_json::to_value(&verdict).unwrap_or(json!(null));
-            return Err(warning(code, verdict.message, details));
+    // The reach model is the D-H arm's; a URDF arm's reach shows in its IK.
+    if let Kinematics::Dh(dh) = kin {
+        let reach = ReachModel::new(dh);
+        for (code, p) in [("START_UNREACHABLE", first), ("GOAL_UNREACHABLE", last)] {
+            let verdict = reach.check(p);
+            if !verdict.within_reach {
+                let details = serde_json::to_value(&verdict).unwrap_or(json!(null));
+                return Err(warning(code, verdict.message, details));
+            }
         }
     }
     let start_rot = start
         .quaternion
         .map(quaternion)
-        .or_else(|| start.joints.as_deref().map(|q| orientation_of(arm, q)))
+        .or_else(|| start.joints.as_deref().map(|q| orientation_of(kin, q)))
         .unwrap_or_else(|| quaternion(DEFAULT_QUATERNION));
-    let goal_rot = goal.quaternion.map(quaternion).or_else(|| goal.joints.as_deref().map(|q| orientation_of(arm, q)));
+    let goal_rot = goal.quaternion.map(quaternion).or_else(|| goal.joints.as_deref().map(|q| orientation_of(kin, q)));
     let dense = densify(points);
     let total = dense.last().map_or(0.0, |d| d.1);
     let mut joints: Vec<Vec<Real>> = Vec::with_capacity(dense.len());
@@ -102,7 +106,7 @@ pub fn follow_point_path_among(
         }
         let target = Iso3::from_parts(Vec3::from(p).into(), rot);
         let seed = joints.last().map(Vec::as_slice);
-        let result = ik::solve(arm, &target, seed, IkMethod::Auto).map_err(|e| {
+        let result = kin.solve(&target, seed).map_err(|e| {
             warning("NO_IK_ON_PATH", format!("IK failed at {s:.1} mm along the path: {e}"), json!({ "point": p }))
         })?;
         let free = |q: &[Real]| model.closest_contact(q).is_none_or(|c| c.distance() > 0.0);

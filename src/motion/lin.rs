@@ -8,10 +8,11 @@
 
 use serde::Serialize;
 
+use super::arm_kinematics::Kinematics;
 use super::certificate::{MotionBound, certify_path};
 use super::collision::CollisionModel;
 use super::deliver::{Delivered, deliver_with};
-use crate::kinematics::{ArmSpec, IkMethod, UnreachableCode, ik, tool_pose};
+use crate::kinematics::{ArmSpec, JointLimit, UnreachableCode};
 use crate::math::{Iso3, Real, Vec3};
 
 /// Largest distance (mm) of any sample's tool point from the line.
@@ -104,11 +105,11 @@ impl Line {
 }
 
 /// Each joint of `q` moved by whole turns to lie nearest `seed`, when that stays in the limits.
-fn unwrap_near(arm: &ArmSpec, q: &[Real], seed: &[Real]) -> Vec<Real> {
+fn unwrap_near(limits: &[JointLimit], q: &[Real], seed: &[Real]) -> Vec<Real> {
     use std::f64::consts::TAU;
     q.iter()
         .zip(seed)
-        .zip(&arm.joint_limits)
+        .zip(limits)
         .map(|((&x, &s), lim)| {
             let y = x + ((s - x) / TAU).round() * TAU;
             if (lim.min..=lim.max).contains(&y) { y } else { x }
@@ -116,23 +117,15 @@ fn unwrap_near(arm: &ArmSpec, q: &[Real], seed: &[Real]) -> Vec<Real> {
         .collect()
 }
 
-/// The arm without joint limits (±4π), to tell a joint limit from a vanished branch.
-fn unlimited(arm: &ArmSpec) -> ArmSpec {
-    let mut free = arm.clone();
-    for l in &mut free.joint_limits {
-        l.min = -2.0 * std::f64::consts::TAU;
-        l.max = 2.0 * std::f64::consts::TAU;
-    }
-    free
-}
-
 /// Follows `line` from joints `start` (rad, at the line's start pose) to its end: the line
 /// parameters of the samples and the joints there, or why not.
-pub fn follow_line(arm: &ArmSpec, line: &Line, start: &[Real]) -> Result<(Vec<Real>, Vec<Vec<Real>>), LinFailure> {
-    let branch = ik::solve(arm, &line.start, Some(start), IkMethod::Auto)
-        .ok()
-        .and_then(|r| r.best().and_then(|s| s.branch))
-        .map(|b| b.index);
+pub fn follow_line(
+    kin: Kinematics<'_>,
+    line: &Line,
+    start: &[Real],
+) -> Result<(Vec<Real>, Vec<Vec<Real>>), LinFailure> {
+    let branch =
+        kin.solve(&line.start, Some(start)).ok().and_then(|r| r.best().and_then(|s| s.branch)).map(|b| b.index);
     let (tol_mm, tol_rad) = (TOLERANCE_MM * SUBDIVISION_SHARE, TOLERANCE_RAD * SUBDIVISION_SHARE);
     let mut joints = vec![start.to_vec()];
     let mut ts = vec![0.0];
@@ -140,7 +133,7 @@ pub fn follow_line(arm: &ArmSpec, line: &Line, start: &[Real]) -> Result<(Vec<Re
     while t < 1.0 {
         let tb = (t + h).min(1.0);
         let seed = joints.last().map_or(start, Vec::as_slice).to_vec();
-        let q = match solve_pose(arm, line, tb, &seed, branch) {
+        let q = match solve_pose(kin, line, tb, &seed, branch) {
             Ok(q) => q,
             Err(e) => {
                 h *= 0.5;
@@ -151,7 +144,7 @@ pub fn follow_line(arm: &ArmSpec, line: &Line, start: &[Real]) -> Result<(Vec<Re
             }
         };
         let mid: Vec<Real> = seed.iter().zip(&q).map(|(a, b)| 0.5 * (a + b)).collect();
-        let (dp, dr) = line.deviation(&tool_pose(arm, &mid));
+        let (dp, dr) = line.deviation(&kin.tool_pose(&mid));
         let jump = seed.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
         if dp <= tol_mm && dr <= tol_rad && jump < 0.25 {
             joints.push(q);
@@ -173,21 +166,28 @@ pub fn follow_line(arm: &ArmSpec, line: &Line, start: &[Real]) -> Result<(Vec<Re
 }
 
 /// The IK solution at `line.at(t)` nearest `seed`, on closed-form `branch` when there is one.
-fn solve_pose(arm: &ArmSpec, line: &Line, t: Real, seed: &[Real], branch: Option<u8>) -> Result<Vec<Real>, LinFailure> {
+fn solve_pose(
+    kin: Kinematics<'_>,
+    line: &Line,
+    t: Real,
+    seed: &[Real],
+    branch: Option<u8>,
+) -> Result<Vec<Real>, LinFailure> {
     let pose = line.at(t);
     let pct = 100.0 * t;
-    let result = ik::solve(arm, &pose, Some(seed), IkMethod::Auto)
+    let result = kin
+        .solve(&pose, Some(seed))
         .map_err(|e| line.failure(LinReason::Singularity, t, format!("IK failed at {pct:.1} % of the line: {e}")))?;
     let chosen = match branch {
         Some(b) => result.branch(b),
         None => result.best(),
     };
     if let Some(s) = chosen {
-        return Ok(unwrap_near(arm, &s.joints, seed));
+        return Ok(unwrap_near(kin.joint_limits(), &s.joints, seed));
     }
     let limits = result.unreachable.as_ref().is_some_and(|u| u.code == UnreachableCode::OutsideJointLimits);
     let in_free_arm = || {
-        ik::solve(&unlimited(arm), &pose, None, IkMethod::Auto).ok().is_some_and(|r| match branch {
+        kin.solve_unlimited(&pose, Some(seed)).ok().is_some_and(|r| match branch {
             Some(b) => r.branch(b).is_some(),
             None => r.best().is_some(),
         })
@@ -228,30 +228,32 @@ pub struct LinSettings {
 }
 
 /// Largest tool speed (mm/s) between neighbouring samples, by finite differences.
-fn peak_tool_speed(arm: &ArmSpec, delivered: &Delivered) -> Real {
+fn peak_tool_speed(kin: Kinematics<'_>, delivered: &Delivered) -> Real {
     let p: Vec<Vec3> =
-        delivered.trajectory.points.iter().map(|s| tool_pose(arm, &s.positions).translation.vector).collect();
+        delivered.trajectory.points.iter().map(|s| kin.tool_pose(&s.positions).translation.vector).collect();
     p.windows(2).map(|w| (w[1] - w[0]).norm() / delivered.dt).fold(0.0, Real::max)
 }
 
 /// The line parameter (0-1) of the first sample off the line, with its deviation, if any.
-fn off_line(arm: &ArmSpec, line: &Line, delivered: &Delivered) -> Option<(Real, Real)> {
+fn off_line(kin: Kinematics<'_>, line: &Line, delivered: &Delivered) -> Option<(Real, Real)> {
     let n = delivered.trajectory.points.len().max(2) - 1;
     delivered.trajectory.points.iter().enumerate().find_map(|(k, s)| {
-        let (dp, dr) = line.deviation(&tool_pose(arm, &s.positions));
+        let (dp, dr) = line.deviation(&kin.tool_pose(&s.positions));
         (dp > TOLERANCE_MM || dr > TOLERANCE_RAD).then_some((k as Real / n as Real, dp))
     })
 }
 
-/// Plans the LIN motion along `line` from joints `start` (rad): the verified trajectory, or why not.
+/// Plans the LIN motion along `line` from joints `start` (rad) with `kin`, timed within the
+/// limits of `arm` (for a URDF arm its limits-only `ArmSpec`): the verified trajectory, or why not.
 pub fn plan_lin(
     arm: &ArmSpec,
+    kin: Kinematics<'_>,
     model: &CollisionModel,
     line: &Line,
     start: &[Real],
     settings: &LinSettings,
 ) -> Result<(Vec<Vec<Real>>, Delivered), LinFailure> {
-    let (ts, joints) = follow_line(arm, line, start)?;
+    let (ts, joints) = follow_line(kin, line, start)?;
     if let Err((edge, check)) = certify_path(model, &MotionBound::for_model(model), &joints) {
         let t = ts[edge];
         return Err(line.failure(
@@ -265,17 +267,17 @@ pub fn plan_lin(
     for _ in 0..SPEED_RETRIES {
         let scaling = (vs, settings.acceleration_scaling, settings.dt);
         let delivered = match deliver_with(arm, model, &joints, scaling, &[LIN_BLEND]) {
-            Ok(d) if off_line(arm, line, &d).is_none() => d,
+            Ok(d) if off_line(kin, line, &d).is_none() => d,
             _ => deliver_with(arm, model, &joints, scaling, &[]).map_err(timing_failure)?,
         };
-        if let Some((t, dp)) = off_line(arm, line, &delivered) {
+        if let Some((t, dp)) = off_line(kin, line, &delivered) {
             return Err(line.failure(
                 LinReason::Singularity,
                 t,
                 format!("a sample lies {dp:.4} mm off the line at {:.1} % of it", 100.0 * t),
             ));
         }
-        let peak = peak_tool_speed(arm, &delivered);
+        let peak = peak_tool_speed(kin, &delivered);
         match settings.max_tool_speed {
             Some(limit) if peak > limit => vs *= 0.97 * limit / peak,
             _ => return Ok((joints, delivered)),
@@ -291,8 +293,8 @@ mod tests {
     #[test]
     fn line_deviation_is_zero_on_the_line_and_grows_off_it() {
         let arm = ArmSpec::paper();
-        let a = tool_pose(&arm, &[0.3, -1.0, 1.2, 0.4, 0.9, -0.5]);
-        let b = tool_pose(&arm, &[0.6, -0.8, 1.0, 0.2, 1.1, -0.2]);
+        let a = crate::kinematics::tool_pose(&arm, &[0.3, -1.0, 1.2, 0.4, 0.9, -0.5]);
+        let b = crate::kinematics::tool_pose(&arm, &[0.6, -0.8, 1.0, 0.2, 1.1, -0.2]);
         let line = Line { start: a, goal: b };
         let (dp, dr) = line.deviation(&line.at(0.37));
         assert!(dp < 1e-9 && dr < 1e-9);

@@ -1,6 +1,7 @@
 //! Whole-arm motion: tool path → joint path → time-parameterised trajectory, with collision
 //! certificates and verified limits.
 
+pub mod arm_kinematics;
 pub mod arm_objective;
 pub mod arm_plan;
 pub mod blend;

@@ -160,7 +160,7 @@ fn window_ok(
             }
         }
     }
-    let (bound, mut scratch) = (MotionBound::new(arm), Scratch::default());
+    let (bound, mut scratch) = (MotionBound::for_model(model), Scratch::default());
     for k in k0.saturating_sub(1)..(k1 + 1).min(points.len() - 1) {
         let (a, b) = (&points[k].positions, &points[k + 1].positions);
         if !matches!(certify_edge(model, &bound, a, b, &mut scratch), EdgeCheck::Free { .. }) {

@@ -60,6 +60,24 @@ pub(super) fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
     arm
 }
 
+/// The kinematics of `valid`'s arm: its URDF chain, else the D-H `arm`.
+pub(super) fn kinematics<'a>(valid: &'a Validated, arm: &'a ArmSpec) -> Kinematics<'a> {
+    match valid.robot.as_ref() {
+        Some(r) => Kinematics::Robot(r),
+        None => Kinematics::Dh(arm),
+    }
+}
+
+/// The collision model of LIN motions, sequences and point mode's follower: a URDF arm's
+/// bodies (its self pairs when `self_collision`), else the D-H capsules and tool shapes.
+pub(super) fn sequence_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
+    match valid.robot.as_ref() {
+        Some(r) => CollisionModel::from_robot(r.model(), &valid.obstacles, request.clearance, request.self_collision),
+        None => CollisionModel::new(arm, &valid.obstacles, request.clearance),
+    }
+    .with_solids(valid.solids.clone())
+}
+
 /// Refuses a start or goal in which the arm's links overlap (pairs of the robot model: for
 /// [`RobotModel::from_dh`] not on one link, not on links joined by one joint; for a URDF arm
 /// also not SRDF-disabled).
@@ -87,10 +105,7 @@ pub fn plan_arm_mode(
         None => CollisionModel::for_arm(&arm, &valid.obstacles, request.clearance, request.self_collision),
     }
     .with_solids(valid.solids.clone());
-    let kin = match robot {
-        Some(r) => Kinematics::Robot(r),
-        None => Kinematics::Dh(&arm),
-    };
+    let kin = kinematics(valid, &arm);
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(kin, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(kin, &start)))?;

@@ -6,15 +6,14 @@ use std::time::Instant;
 
 use serde_json::json;
 
-use super::arm::{polyline_length, tool_points};
+use super::arm::{kinematics, polyline_length, sequence_model, tool_points};
 use super::validate::Validated;
 use super::{Endpoint, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::kinematics::ArmSpec;
-use crate::kinematics::tool_pose;
 use crate::math::{Iso3, Real, Vec3};
 use crate::motion::collision::CollisionModel;
 use crate::motion::deliver::Delivered;
-use crate::motion::endpoint::{orientation_of, quaternion, resolve_joints};
+use crate::motion::endpoint::{Kinematics, orientation_of, quaternion, resolve_joints};
 use crate::motion::lin::{LinFailure, LinReason, LinSettings, Line, plan_lin as plan_line};
 
 /// Joints (rad) within which the line's last sample counts as the goal's joint vector.
@@ -34,22 +33,22 @@ fn failed(f: LinFailure) -> PlanError {
 /// The LIN motion from joints `start` (rad) to endpoint `goal` (a position alone keeps the
 /// start's orientation): its joint polyline and verified trajectory, the line, or why not.
 pub fn lin_motion(
-    arm: &ArmSpec,
+    (arm, kin): (&ArmSpec, Kinematics<'_>),
     model: &CollisionModel,
     start: &[Real],
     goal: &Endpoint,
     settings: &LinSettings,
 ) -> Result<(Vec<Vec<Real>>, Delivered, Line), PlanError> {
-    let start_pose = tool_pose(arm, start);
+    let start_pose = kin.tool_pose(start);
     let goal_pose = match (&goal.joints, goal.position) {
-        (Some(q), _) => tool_pose(arm, q),
+        (Some(q), _) => kin.tool_pose(q),
         (None, Some(p)) => {
             Iso3::from_parts(Vec3::from(p).into(), goal.quaternion.map_or(start_pose.rotation, quaternion))
         }
         (None, None) => return Err(PlanError::invalid("goal", "needs `joints` or `position`")),
     };
     let line = Line { start: start_pose, goal: goal_pose };
-    let (joints, delivered) = plan_line(arm, model, &line, start, settings).map_err(failed)?;
+    let (joints, delivered) = plan_line(arm, kin, model, &line, start, settings).map_err(failed)?;
     if let (Some(goal), Some(last)) = (&goal.joints, joints.last()) {
         let off = goal.iter().zip(last).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
         if off > GOAL_JOINT_MATCH {
@@ -70,16 +69,17 @@ pub fn lin_motion(
 /// Plans `request` as a LIN motion.
 pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> Result<PlanResult, PlanError> {
     let arm = &valid.arm;
-    let model = CollisionModel::new(arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
-    let hint = valid.goal.joints.as_deref().map(|q| orientation_of(arm, q));
-    let start = resolve_joints(arm, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
+    let kin = kinematics(valid, arm);
+    let model = sequence_model(request, valid, arm);
+    let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
+    let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
     let settings = LinSettings {
         velocity_scaling: request.velocity_scaling,
         acceleration_scaling: request.acceleration_scaling,
         dt: request.dt,
         max_tool_speed: request.max_tool_speed,
     };
-    let (joints, delivered, line) = lin_motion(arm, &model, &start, &valid.goal, &settings)?;
+    let (joints, delivered, line) = lin_motion((arm, kin), &model, &start, &valid.goal, &settings)?;
     let mut pts = Vec::new();
     let path = PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),

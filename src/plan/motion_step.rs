@@ -2,9 +2,9 @@
 //! ([`crate::motion::follow`]) and fill `trajectory`, `tool_path` and `path.joints`, or say in
 //! `warnings` why the arm cannot follow it (with the numbers).
 
+use super::arm::{kinematics, sequence_model};
 use super::validate::Validated;
 use super::{PlanError, PlanRequest, PlanResult};
-use crate::motion::collision::CollisionModel;
 use crate::motion::follow::{FollowSettings, follow_point_path_among};
 
 /// Attaches the arm's motion along `result.path` to `result`.
@@ -15,8 +15,10 @@ pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut Plan
         dt: request.dt,
         clearance: request.clearance,
     };
-    let model = CollisionModel::new(&valid.arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
-    match follow_point_path_among(&valid.arm, &result.path.points, &valid.start, &valid.goal, &model, &settings) {
+    let model = sequence_model(request, valid, &valid.arm);
+    let kin = kinematics(valid, &valid.arm);
+    match follow_point_path_among((&valid.arm, kin), &result.path.points, &valid.start, &valid.goal, &model, &settings)
+    {
         Ok(motion) => {
             result.path.joints = Some(motion.joints);
             result.trajectory = Some(motion.delivered.trajectory);

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde_json::{Value, json};
 
-use super::arm::{arm_for, check_self_collision, polyline_length};
+use super::arm::{arm_for, check_self_collision, kinematics, polyline_length, sequence_model};
 use super::lin::lin_motion;
 use super::segment::motion_of;
 use super::validate::Validated;
@@ -18,7 +18,7 @@ use crate::math::Real;
 use crate::motion::arm_plan::{ArmSettings, plan_arm};
 use crate::motion::collision::CollisionModel;
 use crate::motion::deliver::{Delivered, deliver};
-use crate::motion::endpoint::{orientation_of, resolve_joints};
+use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
 use crate::motion::lin::LinSettings;
 use crate::motion::sequence::{BLEND_SCALE, Composition, Part, SequenceLimits, compose};
 use crate::planning::RunControl;
@@ -82,10 +82,11 @@ pub fn plan_sequence(
 ) -> Result<PlanResult, PlanError> {
     let segments = request.segments.as_deref().unwrap_or_default();
     let arm = arm_for(request, valid);
-    let model = CollisionModel::new(&arm, &valid.obstacles, request.clearance).with_solids(valid.solids.clone());
+    let kin = kinematics(valid, &arm);
+    let model = sequence_model(request, valid, &arm);
     let first_goal = segments.first().and_then(|s| s.goal.joints.as_deref());
-    let hint = first_goal.map(|q| orientation_of(&arm, q));
-    let start = resolve_joints(&arm, &model, &valid.start, "start", first_goal, hint)?;
+    let hint = first_goal.map(|q| orientation_of(kin, q));
+    let start = resolve_joints(kin, &model, &valid.start, "start", first_goal, hint)?;
     let mut previous = start.clone();
     let mut planned: Vec<Planned> = Vec::with_capacity(segments.len());
     let mut samples = 1usize;
@@ -93,7 +94,7 @@ pub fn plan_sequence(
         let blend_next = segment.blend_radius > 0.0;
         let blend_prev = index > 0 && segments[index - 1].blend_radius > 0.0;
         let step =
-            plan_segment(request, (&arm, &model), &previous, segment, blend_next || blend_prev, deadline, control)
+            plan_segment(request, (&arm, kin, &model), &previous, segment, blend_next || blend_prev, deadline, control)
                 .map_err(|e| in_segment(index, e))?;
         for d in std::iter::once(&step.full).chain(&step.half) {
             if d.dt != request.dt {
@@ -226,7 +227,7 @@ pub fn plan_sequence(
 /// when `near_blend`).
 fn plan_segment(
     request: &PlanRequest,
-    (arm, model): (&ArmSpec, &CollisionModel),
+    (arm, kin, model): (&ArmSpec, Kinematics<'_>, &CollisionModel),
     previous: &[Real],
     segment: &Segment,
     near_blend: bool,
@@ -244,7 +245,7 @@ fn plan_segment(
                 dt: request.dt,
                 max_tool_speed: request.max_tool_speed,
             };
-            let (j, delivered, _) = lin_motion(arm, model, previous, &segment.goal, &settings)?;
+            let (j, delivered, _) = lin_motion((arm, kin), model, previous, &segment.goal, &settings)?;
             joints = j;
             timed.push(delivered);
         }
@@ -252,10 +253,13 @@ fn plan_segment(
         let full = timed.pop().ok_or_else(|| PlanError::Internal("no LIN timing".into()))?;
         return Ok(Planned { joints, full, half, curve: Vec::new(), evaluations: 0 });
     }
-    let orientation = Some(orientation_of(arm, previous));
-    let goal = resolve_joints(arm, model, &segment.goal, "goal", Some(previous), orientation)?;
+    let orientation = Some(orientation_of(kin, previous));
+    let goal = resolve_joints(kin, model, &segment.goal, "goal", Some(previous), orientation)?;
     if request.self_collision {
-        check_self_collision(&RobotModel::from_dh(arm), previous, &goal)?;
+        match kin {
+            Kinematics::Robot(r) => check_self_collision(r.model(), previous, &goal)?,
+            Kinematics::Dh(arm) => check_self_collision(&RobotModel::from_dh(arm), previous, &goal)?,
+        }
     }
     let settings = ArmSettings {
         algorithm: request.algorithm,

@@ -170,20 +170,6 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         Some(_) => Mode::Arm,
         None => request.mode.or(scenario.map(|s| s.mode)).unwrap_or(default_mode),
     };
-    if robot.is_some() {
-        if mode == Mode::Point {
-            return Err(PlanError::invalid(
-                "mode",
-                "a URDF arm plans in arm mode (\"mode\": \"arm\"); point mode follows the tool path with a D-H arm",
-            ));
-        }
-        if request.motion == super::Motion::Lin {
-            return Err(PlanError::invalid("motion", "straight-line (lin) motions need a D-H arm for now"));
-        }
-        if request.segments.is_some() {
-            return Err(PlanError::invalid("segments", "sequences of segments need a D-H arm for now"));
-        }
-    }
     let pick = |given: &Option<Endpoint>, preset: Option<&Endpoint>| given.clone().or_else(|| preset.cloned());
     let start = pick(&request.start, scenario.map(|s| &s.start))
         .ok_or_else(|| PlanError::invalid("start", "is required (or give a `scenario`)"))?;
