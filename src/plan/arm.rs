@@ -68,12 +68,12 @@ pub(super) fn kinematics<'a>(valid: &'a Validated, arm: &'a ArmSpec) -> Kinemati
     }
 }
 
-/// The collision model of LIN motions, sequences and point mode's follower: a URDF arm's
-/// bodies (its self pairs when `self_collision`), else the D-H capsules and tool shapes.
-pub(super) fn sequence_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
+/// The collision model of every motion, as arm mode checks it: a URDF arm's bodies, else the
+/// D-H capsules and tool shapes; with the arm's self pairs when `self_collision` (the default).
+pub(super) fn motion_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
     match valid.robot.as_ref() {
         Some(r) => CollisionModel::from_robot(r.model(), &valid.obstacles, request.clearance, request.self_collision),
-        None => CollisionModel::new(arm, &valid.obstacles, request.clearance),
+        None => CollisionModel::for_arm(arm, &valid.obstacles, request.clearance, request.self_collision),
     }
     .with_solids(valid.solids.clone())
 }
@@ -100,11 +100,7 @@ pub fn plan_arm_mode(
 ) -> Result<PlanResult, PlanError> {
     let arm = arm_for(request, valid);
     let robot = valid.robot.as_ref();
-    let model = match robot {
-        Some(r) => CollisionModel::from_robot(r.model(), &valid.obstacles, request.clearance, request.self_collision),
-        None => CollisionModel::for_arm(&arm, &valid.obstacles, request.clearance, request.self_collision),
-    }
-    .with_solids(valid.solids.clone());
+    let model = motion_model(request, valid, &arm);
     let kin = kinematics(valid, &arm);
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;

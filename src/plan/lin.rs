@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use serde_json::json;
 
-use super::arm::{kinematics, polyline_length, sequence_model, tool_points};
+use super::arm::{kinematics, motion_model, polyline_length, tool_points};
 use super::validate::Validated;
 use super::{Endpoint, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::kinematics::ArmSpec;
@@ -70,7 +70,7 @@ pub fn lin_motion(
 pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> Result<PlanResult, PlanError> {
     let arm = &valid.arm;
     let kin = kinematics(valid, arm);
-    let model = sequence_model(request, valid, arm);
+    let model = motion_model(request, valid, arm);
     let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
     let settings = LinSettings {

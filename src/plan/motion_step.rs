@@ -2,7 +2,7 @@
 //! ([`crate::motion::follow`]) and fill `trajectory`, `tool_path` and `path.joints`, or say in
 //! `warnings` why the arm cannot follow it (with the numbers).
 
-use super::arm::{kinematics, sequence_model};
+use super::arm::{kinematics, motion_model};
 use super::validate::Validated;
 use super::{PlanError, PlanRequest, PlanResult};
 use crate::motion::follow::{FollowSettings, follow_point_path_among};
@@ -15,7 +15,7 @@ pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut Plan
         dt: request.dt,
         clearance: request.clearance,
     };
-    let model = sequence_model(request, valid, &valid.arm);
+    let model = motion_model(request, valid, &valid.arm);
     let kin = kinematics(valid, &valid.arm);
     match follow_point_path_among((&valid.arm, kin), &result.path.points, &valid.start, &valid.goal, &model, &settings)
     {

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde_json::{Value, json};
 
-use super::arm::{arm_for, check_self_collision, kinematics, polyline_length, sequence_model};
+use super::arm::{arm_for, check_self_collision, kinematics, motion_model, polyline_length};
 use super::lin::lin_motion;
 use super::segment::motion_of;
 use super::validate::Validated;
@@ -83,7 +83,7 @@ pub fn plan_sequence(
     let segments = request.segments.as_deref().unwrap_or_default();
     let arm = arm_for(request, valid);
     let kin = kinematics(valid, &arm);
-    let model = sequence_model(request, valid, &arm);
+    let model = motion_model(request, valid, &arm);
     let first_goal = segments.first().and_then(|s| s.goal.joints.as_deref());
     let hint = first_goal.map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, &model, &valid.start, "start", first_goal, hint)?;
