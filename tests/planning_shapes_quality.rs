@@ -66,19 +66,49 @@ fn check(scenes: &[ShapeScene]) {
             "{}: mean {mean:.5} worst {worst:.5} (reference {reference:.3}, {evaluations} refine evals)",
             scene.name
         );
-        if mean > 1.001 || worst > 1.005 {
+        if !reference.is_finite() || mean > 1.001 || worst > 1.005 {
             failed.push(format!("{}: mean {mean} worst {worst}", scene.name));
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
 }
 
-/// Not met yet, so a measurement rather than an asserting test: on 2026-12-16 (30 seeds each)
-/// `shapes k=1 seed=311` gave mean 1.00084 / worst 1.01143 and `shapes k=2 seed=301` mean
-/// 1.00641 / worst 1.01272 — a longer class around a box or cylinder in some runs, which the
-/// sphere-sized detours and three finalists do not catch. Every path was clear.
+/// Not met yet, so a measurement rather than an asserting test: on 2026-12-16 (30 seeds each,
+/// the straight-line candidate in) `shapes k=1 seed=311` gave mean 1.00080 / worst 1.01143
+/// (2 seeds in a longer class around the box) and `shapes k=3 seed=302` worst 1.00625 (1 seed);
+/// `shapes k=3 seed=312` has no reference yet (every one of the reference's own candidates
+/// ends cutting a shape) and `shapes k=4 seed=313`'s reference is longer than IGEO's paths
+/// (mean 0.98): the reference misses classes among rotated solids. Every path was clear.
 #[test]
 #[ignore = "target not met yet among solids (mean up to 1.0064): a measurement, see the doc comment"]
 fn measure_shape_scenes() {
     check(&[shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)]);
+}
+
+/// Per seed: the ratio with and without the straight-line candidate, on the scenes that miss.
+#[test]
+#[ignore = "measurement: the straight-line candidate among solids"]
+fn measure_the_straight_line_candidate_among_solids() {
+    for scene in [shaped(311, 1), shaped(302, 3)] {
+        let reference = shape_reference_length(&scene);
+        let p = problem(&scene);
+        for seed in 0..30 {
+            let mut rng = StdRng::seed_from_u64(seed);
+            let out = Igeo::default().run(&p, &Budget::new(50, 200), &mut rng, &mut RunControl::none());
+            let ratio = |straight_line| {
+                let select = SelectOptions { straight_line, ..SelectOptions::default() };
+                let r = refine_candidates(
+                    &p,
+                    &out.candidates,
+                    &RefineOptions::default(),
+                    &select,
+                    &RunControl::none(),
+                    None,
+                )
+                .expect("runs");
+                polyline_length(&r.points) / reference
+            };
+            eprintln!("{} seed {seed}: with {:.5} without {:.5}", scene.name, ratio(true), ratio(false));
+        }
+    }
 }

@@ -91,11 +91,11 @@ fn cluttered_scenes_reach_the_shortest_length() {
 }
 
 /// Generator seeds never looked at while choosing the options (paper-like 150-153, cluttered
-/// 250-253 with 6-20 spheres): the same targets, every path clear. Run once on 2026-12-16:
-/// seven scenes within target (means 1.00000-1.00005), `cluttered n=20 seed=253` not (mean
-/// 1.01716, worst 1.02834; cause not investigated yet), so it does not assert in CI yet.
+/// 250-253 with 6-20 spheres): the same targets, every path clear. `cluttered n=20 seed=253`
+/// missed (mean 1.01716, worst 1.02834: the shortest path threads 27-58 mm off the line
+/// between spheres, a class the flock's memories rarely reach) until the straight line became
+/// a refined candidate; since then every scene is within 1.00014 (2026-12-16).
 #[test]
-#[ignore = "known miss on cluttered n=20 seed=253 (mean 1.0172): see the doc comment"]
 fn unseen_generator_seeds_reach_the_shortest_length() {
     let scenes = [
         paper_like(150, 1),

@@ -236,7 +236,10 @@ pub fn shape_reference_length(scene: &ShapeScene) -> f64 {
             path
         })
         .collect();
-    let best = coarse.iter().map(|p| length(p)).fold(f64::INFINITY, f64::min);
+    // The shortest coarse path that is nearly clear sets the bar (a shorter one cutting through
+    // a shape would leave no candidate within it).
+    let nearly_clear = |p: &Vec<P>| shape_clearance(p, &shapes) >= -1.0;
+    let best = coarse.iter().filter(|p| nearly_clear(p)).map(|p| length(p)).fold(f64::INFINITY, f64::min);
     coarse
         .into_iter()
         .filter(|p| length(p) <= 1.01 * best)

@@ -1,8 +1,9 @@
 //! Choosing the class before refining: the optimiser's best path can sit on the wrong side of
 //! a sphere, a local optimum that refinement cannot leave. So several distinct candidates (a
-//! flock's memories) each get a short, coarse gradient stage; the best few are refined fully
-//! ([`super::refine::refine_points`]) and the shortest strictly clear result wins. Every
-//! evaluation is counted.
+//! flock's memories, detours around the line's middle and the straight line itself) each get a
+//! short, coarse gradient stage; the best few are refined fully
+//! ([`super::refine::refine_points`]), more when none of them comes out clear, and the
+//! shortest strictly clear result wins. Every evaluation is counted.
 
 use std::time::Instant;
 
@@ -36,6 +37,11 @@ pub struct SelectOptions {
     /// bounding radius) plus clearance in this many directions evenly spaced around it
     /// (default 8; 0 for none).
     pub detours: usize,
+    /// Adds the straight start–goal line as a candidate (default true), always refined fully
+    /// beside the `finalists`: its gradient stages push it out of the obstacles it crosses,
+    /// into the class that threads closest to the line, the one a flock's few waypoints rarely
+    /// find among clutter.
+    pub straight_line: bool,
     /// When the winner's gradient stage stopped on its evaluation cap rather than converging,
     /// it is refined again from its result with at most this many evaluations (default 6,000;
     /// 0 for none). Among many contacts (clutter) 2,000 leave it up to 0.3 % long.
@@ -52,6 +58,7 @@ impl Default for SelectOptions {
             coarse_evaluations: 300,
             finalists: 3,
             detours: 8,
+            straight_line: true,
             final_evaluations: 6_000,
         }
     }
@@ -84,6 +91,10 @@ pub fn refine_candidates(
     let mut evaluations = 0u64;
     let mut picked = pick_distinct(problem, candidates, select, &mut evaluations);
     picked.extend(detours(problem, select.detours));
+    let straight = select.straight_line.then_some(picked.len());
+    if straight.is_some() {
+        picked.push(vec![problem.start(), problem.goal()]);
+    }
     let coarse = problem.with_waypoints(select.coarse_points);
     let mut scored: Vec<(Real, Vec<P3>)> = Vec::with_capacity(picked.len());
     for original in &picked {
@@ -102,14 +113,24 @@ pub fn refine_candidates(
     // Stable: equal values keep the candidates' order.
     let mut order: Vec<usize> = (0..scored.len()).collect();
     order.sort_by(|&a, &b| scored[a].0.total_cmp(&scored[b].0));
+    // The straight line's class is refined in any case, beside the best `finalists` of the
+    // others (its coarse value can beat a shorter class's at 12 points); when none comes out
+    // clear, the next ones in turn until one does.
+    let usable = |p: &[P3]| within_bounds(problem, p) && strictly_clear(problem, p);
     let mut results = Vec::new();
-    for &i in order.iter().take(select.finalists.max(1)) {
+    if let Some(k) = straight {
+        results.push(refine_stage(problem, &scored[k].1, options, control, deadline, &mut evaluations)?);
+    }
+    for (rank, &i) in order.iter().filter(|&&i| Some(i) != straight).enumerate() {
+        if rank >= select.finalists.max(1) && results.iter().any(|(p, _): &(Vec<P3>, bool)| usable(p)) {
+            break;
+        }
         results.push(refine_stage(problem, &scored[i].1, options, control, deadline, &mut evaluations)?);
     }
-    // The first candidate's own refinement is the fallback when no finalist is clear.
+    // The first candidate's own refinement is the fallback when no candidate is clear.
     let clear_best = results
         .iter()
-        .filter(|(p, _)| within_bounds(problem, p) && strictly_clear(problem, p))
+        .filter(|(p, _)| usable(p))
         .min_by(|(a, _), (b, _)| polyline_length(a).total_cmp(&polyline_length(b)))
         .cloned();
     let points = match clear_best {
