@@ -203,7 +203,20 @@ fn arm_scenarios_with_a_jerk_limit_are_controller_ready() {
         let joints = result.path.joints.as_ref().expect("joints");
         let lim = Limits { v: &arm.max_velocity, a: &arm.max_acceleration, j: &[40.0; 6] };
         assert_controller_ready(&s.name, traj, 0.008, &lim, &joints[0], &joints[joints.len() - 1]);
-        // Every corner of the certified path is an exact stop on the grid.
+        // Never slower than stopping at every corner; when that is the timing, every corner of
+        // the certified path is an exact stop on the grid (tests/motion_jerk_blend.rs checks
+        // the motions that pass their corners).
+        let stopping =
+            time_path_jerk(joints, &arm.max_velocity, &arm.max_acceleration, &[40.0; 6], 1.0, 1.0, 0.008, 100_000)
+                .expect("timed")
+                .sampled(arm.joint_names(), 0.008, 100_000)
+                .0
+                .duration;
+        assert!(traj.duration <= stopping, "{}: {} s, stopping takes {stopping} s", s.name, traj.duration);
+        eprintln!("{}: {} waypoints, {:.3} s (stopping at each: {stopping:.3} s)", s.name, joints.len(), traj.duration);
+        if traj.duration < stopping {
+            continue;
+        }
         for q in &joints[1..joints.len() - 1] {
             let at = traj.points.iter().find(|p| p.positions.iter().zip(q).all(|(a, b)| (a - b).abs() < 1e-12));
             let at = at.unwrap_or_else(|| panic!("{}: no sample at the corner {q:?}", s.name));

@@ -1,4 +1,4 @@
-//! `"motion": "lin"`, checked independently: an FK written here (the standard D-H product of the
+//! `"motion": "lin"`, checked independently: an FK of the tests' own (tests/dh_support, the standard D-H product of the
 //! paper arm's table, `ArmSpec::paper()`'s rows) puts every sample within 0.1 mm of the line
 //! and 0.1 mrad of the slerp; rest at both ends, samples at exactly `k·dt`, the tool speed
 //! within `max_tool_speed` by finite differences; and each failure reason from a crafted request.
@@ -7,26 +7,10 @@ use eyrie::kinematics::{ArmInput, ArmSpec, IkMethod, ik};
 use eyrie::motion::Trajectory;
 use eyrie::plan::{Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, execute};
 use eyrie::planning::RunControl;
-use nalgebra::{Matrix3, Matrix4, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
-/// The tool pose (mm) of joints `q` (rad): product of standard D-H transforms of `arm`'s rows.
-fn fk(arm: &ArmSpec, q: &[f64]) -> (Vector3<f64>, UnitQuaternion<f64>) {
-    let mut t = Matrix4::identity();
-    for (row, &qi) in arm.dh.iter().zip(q) {
-        let (st, ct) = (qi + row.theta_offset).sin_cos();
-        let (sa, ca) = row.alpha.sin_cos();
-        #[rustfmt::skip]
-        let a = Matrix4::new(
-            ct, -st * ca, st * sa, row.a * ct,
-            st, ct * ca, -ct * sa, row.a * st,
-            0.0, sa, ca, row.d,
-            0.0, 0.0, 0.0, 1.0,
-        );
-        t *= a;
-    }
-    let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
-    (Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]), UnitQuaternion::from_matrix(&r))
-}
+mod dh_support;
+use dh_support::fk;
 
 const START: [f64; 6] = [0.3, -1.2, 1.4, -0.6, 1.1, 0.4];
 

@@ -7,14 +7,21 @@
 //! certified collision re-check between samples). When every blended attempt fails, the exact
 //! polyline timing ([`time_path`], at rest at every waypoint) is used and verified in turn.
 //!
-//! **Under a jerk limit** (the arm's `max_jerk`), the path is timed by jerk-limited S-curves
-//! that stop at every waypoint ([`time_path_jerk`]), so it stays on the certified polyline.
+//! **Under a jerk limit** (the arm's `max_jerk`), a path with inner waypoints is first timed
+//! through them without stopping: one jerk-limited S-curve along a C² spline through the
+//! waypoints ([`time_path_jerk_blended`]). The spline leaves the certified polyline, so it is
+//! returned only when it is faster than stopping at every waypoint and its samples pass
+//! [`verify_trajectory`] and [`verify_clock`]. Otherwise (and for a straight move, and when no
+//! blend size is given) the jerk-limited S-curves that stop at every waypoint
+//! ([`time_path_jerk`]) are used: they stay on the polyline. (One S-curve along the whole
+//! spline is bounded by its sharpest corner, so a few waypoints with sharp corners can be
+//! faster with stops; a dense, smooth path such as a LIN motion's is much faster without.)
 //! Every delivery is also checked for the controller's clock and the jerk
 //! ([`verify_clock`]).
 
 use super::blend::DEFAULT_MAX_DEVIATION;
 use super::collision::CollisionModel;
-use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk};
+use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk, time_path_jerk_blended};
 use super::verify::verify_trajectory;
 use super::verify_clock::verify_clock;
 use crate::kinematics::ArmSpec;
@@ -83,7 +90,8 @@ pub fn deliver(
 }
 
 /// As [`deliver`], with the blend sizes (rad) tried given; `(velocity_scaling,
-/// acceleration_scaling, dt)` as there. An empty list times the exact polyline only.
+/// acceleration_scaling, dt)` as there. An empty list times the exact polyline only (under a
+/// jerk limit, any non-empty list tries the spline through the waypoints first).
 pub fn deliver_with(
     arm: &ArmSpec,
     model: &CollisionModel,
@@ -98,9 +106,17 @@ pub fn deliver_with(
     let settings = Settings { velocity_scaling, acceleration_scaling, dt };
     let (v, a) = (&arm.max_velocity, &arm.max_acceleration);
     if let Some(j) = &arm.max_jerk {
-        let timed = time_path_jerk(joints, v, a, j, velocity_scaling, acceleration_scaling, dt, MAX_TRAJECTORY_POINTS)
-            .map_err(|e| e.to_string())?;
-        return finish(arm, model, &timed, (start, goal), &settings);
+        let stopping =
+            time_path_jerk(joints, v, a, j, velocity_scaling, acceleration_scaling, dt, MAX_TRAJECTORY_POINTS)
+                .map_err(|e| e.to_string())?;
+        if !deviations.is_empty()
+            && let Ok(Some(timed)) = time_path_jerk_blended(joints, (v, a, j), velocity_scaling, acceleration_scaling)
+            && timed.duration() < stopping.duration()
+            && let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings)
+        {
+            return Ok(delivered);
+        }
+        return finish(arm, model, &stopping, (start, goal), &settings);
     }
     for &max_deviation in deviations {
         let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {

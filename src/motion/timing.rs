@@ -21,6 +21,7 @@
 //! (TOTG with zero blend radius); it is the fallback.
 
 use super::blend::{BlendedPath, Jet};
+use super::jerk_blend::JerkSpline;
 use super::jerk_timing::JerkPath;
 use super::phase::Profile;
 use crate::math::Real;
@@ -72,6 +73,9 @@ pub enum TimingMethod {
     },
     /// Jerk-limited S-curves, at rest at every waypoint, on the `dt` grid ([`time_path_jerk`]).
     JerkLimited,
+    /// Jerk-limited, through the inner waypoints without stopping: one S-curve along a C²
+    /// spline through them ([`time_path_jerk_blended`]).
+    JerkBlended,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +83,7 @@ enum Kind {
     Polyline(Vec<Piece>),
     Blended { path: Box<BlendedPath>, profile: Box<Profile>, max_deviation: Real },
     Jerk(Box<JerkPath>),
+    JerkBlended(Box<JerkSpline>),
 }
 
 /// A time-parameterised joint path, evaluated analytically.
@@ -183,6 +188,32 @@ pub fn time_path_blended(
     })
 }
 
+/// Times `path` (rad) with one jerk-limited S-curve along a C² spline through its waypoints,
+/// passing the inner ones without stopping ([`super::jerk_blend`]); limits scaled as in
+/// [`time_path_jerk`]. `None` when the path has fewer than three distinct waypoints (a
+/// straight move is timed by [`time_path_jerk`] alone) or the spline leaves no room for motion.
+/// Sampled on the `dt` grid by the uniform time scaling of [`TimedPath::sampled`].
+pub fn time_path_jerk_blended(
+    path: &[Vec<Real>],
+    (max_velocity, max_acceleration, max_jerk): (&[Real], &[Real], &[Real]),
+    velocity_scaling: Real,
+    acceleration_scaling: Real,
+) -> Result<Option<TimedPath>, TimingError> {
+    let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
+    let jmax: Vec<Real> = max_jerk.iter().map(|j| j * acceleration_scaling).collect();
+    for (joint, &jerk) in jmax.iter().enumerate() {
+        if !(jerk > 0.0 && jerk.is_finite()) {
+            return Err(TimingError::BadJerk { joint, jerk });
+        }
+    }
+    let Some(spline) = JerkSpline::new(path, &vmax, &amax, &jmax) else { return Ok(None) };
+    Ok(Some(TimedPath {
+        duration: spline.duration(),
+        end: spline.end().to_vec(),
+        kind: Kind::JerkBlended(Box::new(spline)),
+    }))
+}
+
 /// Times `path` (rad) with jerk-limited S-curves, at rest at every waypoint, on a `dt` (s)
 /// grid of at most `max_points` samples ([`super::jerk_timing`]). Velocity and acceleration
 /// limits are scaled by their factors, the jerk limit by `acceleration_scaling`.
@@ -254,6 +285,7 @@ impl TimedPath {
             Kind::Polyline(_) => TimingMethod::Polyline,
             Kind::Blended { max_deviation, .. } => TimingMethod::Blended { max_deviation },
             Kind::Jerk(_) => TimingMethod::JerkLimited,
+            Kind::JerkBlended(_) => TimingMethod::JerkBlended,
         }
     }
 
@@ -301,6 +333,7 @@ impl TimedPath {
                 }
             }
             Kind::Jerk(jerk) => jerk.sample(t),
+            Kind::JerkBlended(spline) => spline.sample(t),
         }
     }
 
