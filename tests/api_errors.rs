@@ -269,6 +269,27 @@ async fn every_domain_error_maps_to_its_documented_status_and_internal_hides_its
         (PlanError::PlanningFailed { message: "blocked".into(), details: d() }, 422, "PLANNING_FAILED", None),
         (PlanError::TimedOut { deadline_ms: 5 }, 504, "TIMED_OUT", None),
         (PlanError::Cancelled, 409, "CANCELLED", None),
+        (
+            PlanError::InSegment { index: 2, field: None, error: Box::new(PlanError::TimedOut { deadline_ms: 5 }) },
+            504,
+            "TIMED_OUT",
+            None,
+        ),
+        (
+            PlanError::InSegment {
+                index: 1,
+                field: Some("segments[1].goal".into()),
+                error: Box::new(PlanError::SelfCollision {
+                    endpoint: "goal",
+                    link: "link_2".into(),
+                    other: "link_5".into(),
+                    depth: 1.0,
+                }),
+            },
+            422,
+            "GOAL_IN_COLLISION",
+            Some("segments[1].goal"),
+        ),
         (PlanError::Internal("secret detail".into()), 500, "INTERNAL", None),
     ];
     for (error, status, code, field) in cases {

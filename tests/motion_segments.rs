@@ -5,9 +5,17 @@
 //! differences; rest at both ends and at every zero-radius goal, the goal pose reached there;
 //! the tool within the blend radius of each blended goal while passing it, never stopping; LIN
 //! segments within 0.1 mm / 0.1 mrad of their line outside the blends; segment times covering
-//! the trajectory.
+//! the trajectory. Errors name their segment (an endpoint in collision, a cancel), and a
+//! sequence past its deadline answers `TIMED_OUT`, the composer included.
 
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use eyrie::error_code::ErrorCode;
 use eyrie::kinematics::ArmSpec;
+use eyrie::motion::collision::CollisionModel;
+use eyrie::motion::deliver::deliver;
+use eyrie::motion::sequence::{ComposeError, Part, SequenceLimits, compose};
 use eyrie::plan::{
     Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, PlanResult, Segment, SegmentReport, execute,
 };
@@ -265,4 +273,78 @@ fn bad_sequences_name_their_field() {
     // A slow, finely sampled sequence would need more samples than allowed: named `dt`.
     let slow = PlanRequest { velocity_scaling: 0.002, acceleration_scaling: 0.002, dt: 0.0005, ..base };
     assert_eq!(field_of(&slow), "dt");
+}
+
+/// The error of `request` planned under `control`, with its code, field and `details.segment`.
+fn segment_error(request: &PlanRequest, control: &mut RunControl<'_>) -> (ErrorCode, Option<String>, Option<u64>) {
+    let Err(e) = execute(request, control) else { panic!("planned; expected an error") };
+    let segment = e.details().and_then(|d| d["segment"].as_u64());
+    (e.code(), e.field().map(str::to_owned), segment)
+}
+
+/// HOME → PICK (joints) → the pose of `goal`, with a 20 mm sphere around the wrist centre of
+/// `wrist` (frame 5 of those joints: the same in every IK solution of their pose).
+fn two_segments_with_a_sphere(goal: [f64; 6], wrist: [f64; 6]) -> PlanRequest {
+    let arm = ArmSpec::paper();
+    let (p, _) = fk(&arm, &wrist[..5]);
+    let sphere =
+        serde_json::from_value(serde_json::json!({ "center": [p.x, p.y, p.z], "radius": 20.0 })).expect("sphere");
+    let joints = |q: [f64; 6]| Endpoint { joints: Some(q.to_vec()), ..Endpoint::default() };
+    PlanRequest {
+        start: Some(joints(HOME)),
+        // A pose goal: only its IK solution, found while the segment is planned, collides.
+        segments: Some(vec![
+            segment(joints(PICK), Motion::Ptp, 0.0),
+            segment(pose_above(&arm, &goal, 0.0), Motion::Ptp, 0.0),
+        ]),
+        obstacles: Some(vec![sphere]),
+        ..PlanRequest::default()
+    }
+}
+
+#[test]
+fn an_endpoint_in_collision_names_its_segment() {
+    let far = [1.2, -0.9, 1.1, -0.5, 1.0, 0.2];
+    let got = segment_error(&two_segments_with_a_sphere(far, far), &mut RunControl::none());
+    assert_eq!(got, (ErrorCode::GoalInCollision, Some("segments[1].goal".into()), Some(1)));
+    // Around PLACE's wrist, the sphere also holds HOME's: the first segment's start collides.
+    let got = segment_error(&two_segments_with_a_sphere(PLACE, PLACE), &mut RunControl::none());
+    assert_eq!(got, (ErrorCode::StartInCollision, Some("start".into()), Some(0)));
+}
+
+#[test]
+fn a_cancelled_sequence_names_the_segment_being_planned() {
+    let cancel = AtomicBool::new(true);
+    let got = segment_error(&pick_and_place(None), &mut RunControl::new(Some(&cancel), None));
+    assert_eq!(got, (ErrorCode::Cancelled, None, Some(0)));
+}
+
+#[test]
+fn a_sequence_past_its_deadline_times_out() {
+    let request = PlanRequest { deadline_ms: Some(1), ..pick_and_place(None) };
+    let started = Instant::now();
+    let e = execute(&request, &mut RunControl::none()).expect_err("timed out");
+    assert_eq!(e.code(), ErrorCode::TimedOut, "{e}");
+    let details = e.details().expect("details");
+    assert_eq!(details["deadline_ms"], 1, "{details}");
+    // Named when it passed while a segment was planned; the composer's own check has none.
+    assert!(details.get("segment").is_none_or(|s| s.as_u64().is_some_and(|s| s < 5)), "{details}");
+    eprintln!("deadline 1 ms: {e} after {:?}", started.elapsed());
+}
+
+#[test]
+fn the_composer_stops_once_the_deadline_has_passed() {
+    let mut arm = ArmSpec::paper();
+    arm.max_jerk = None;
+    let model = CollisionModel::new(&arm, &[], 0.0);
+    let first = deliver(&arm, &model, &[HOME.to_vec(), PICK.to_vec()], 0.5, 0.5, 0.004).expect("first");
+    let second = deliver(&arm, &model, &[PICK.to_vec(), PLACE.to_vec()], 0.5, 0.5, 0.004).expect("second");
+    let parts = [
+        Part { trajectory: &first.trajectory, blend_radius: RADIUS },
+        Part { trajectory: &second.trajectory, blend_radius: 0.0 },
+    ];
+    let limits = SequenceLimits { velocity_scaling: 1.0, acceleration_scaling: 1.0, dt: 0.004, jerk: None };
+    assert!(compose(&arm, &model, &parts, &limits, None).is_ok(), "composes without a deadline");
+    let past = Instant::now();
+    assert_eq!(compose(&arm, &model, &parts, &limits, Some(past)), Err(ComposeError::Deadline));
 }

@@ -90,10 +90,7 @@ pub async fn plan_on_pool(
         }
         request.deadline_ms = Some(u64::try_from(left.as_millis()).unwrap_or(u64::MAX).max(1));
         let mut control = RunControl::new(Some(&flag), None);
-        timed_execute(&metrics, &request, &mut control).map_err(|e| match e {
-            PlanError::TimedOut { .. } => PlanError::TimedOut { deadline_ms },
-            other => other,
-        })
+        timed_execute(&metrics, &request, &mut control).map_err(|e| e.with_deadline_ms(deadline_ms))
     });
     let answer = answer.inspect_err(|_| watch.answered = true)?;
     let outcome = tokio::select! {

@@ -14,6 +14,11 @@
 //! until the composed samples keep the tool within the radius, keep moving, keep every limit
 //! and pass [`verify_trajectory`] (limits and the continuous collision certificate) and
 //! [`verify_clock`] (clock, rest at the ends, jerk).
+//!
+//! **Deadline.** Every attempt starts by checking the caller's deadline, and the composer
+//! answers [`ComposeError::Deadline`] once it has passed.
+
+use std::time::Instant;
 
 use super::certificate::{EdgeCheck, MotionBound, Scratch, certify_edge};
 use super::collision::CollisionModel;
@@ -54,6 +59,17 @@ pub struct Composition {
     pub overlaps: Vec<usize>,
     /// Closest and farthest distance (mm) of the tool from a blended goal during its window.
     pub blend_distances: Vec<Option<(Real, Real)>>,
+}
+
+/// Why a sequence could not be composed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ComposeError {
+    /// The deadline passed before a composition passed the checks.
+    #[error("the deadline passed while the sequence was composed")]
+    Deadline,
+    /// No composition passed the checks: the reason, with numbers.
+    #[error("{0}")]
+    Failed(String),
 }
 
 /// Limits and clock of the whole sequence.
@@ -180,14 +196,17 @@ fn shrink(m: usize) -> usize {
 }
 
 /// Composes `parts` (consecutive segments, each ending where the next starts, all sampled at
-/// `limits.dt`) into one verified trajectory; see the module doc.
+/// `limits.dt`) into one verified trajectory; see the module doc. Stops with
+/// [`ComposeError::Deadline`] once `deadline` has passed.
 pub fn compose(
     arm: &ArmSpec,
     model: &CollisionModel,
     parts: &[Part<'_>],
     limits: &SequenceLimits<'_>,
-) -> Result<Composition, String> {
-    let Some(first) = parts.first() else { return Err("the sequence is empty".into()) };
+    deadline: Option<Instant>,
+) -> Result<Composition, ComposeError> {
+    let failed = |m: String| ComposeError::Failed(format!("sequence verification failed: {m}"));
+    let Some(first) = parts.first() else { return Err(ComposeError::Failed("the sequence is empty".into())) };
     let mut pts = Vec::new();
     let mut tool_of = |t: &Trajectory| -> Vec<[Real; 3]> {
         t.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect()
@@ -209,6 +228,9 @@ pub fn compose(
     let names = &first.trajectory.joint_names;
     let (vs, acc) = (limits.velocity_scaling, limits.acceleration_scaling);
     for _ in 0..ATTEMPTS {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(ComposeError::Deadline);
+        }
         let mut trajectory = build(parts, &overlaps, limits.dt, names);
         let tool_path: Vec<[Real; 3]> = tool_of(&trajectory);
         let starts = offsets(parts, &overlaps);
@@ -241,17 +263,17 @@ pub fn compose(
                     return Ok(Composition { trajectory, tool_path, starts, ends, overlaps, blend_distances });
                 }
                 Err(e @ ClockError::Jerk { sample, .. }) => (sample, e.to_string()),
-                Err(e) => return Err(format!("sequence verification failed: {e}")),
+                Err(e) => return Err(failed(e.to_string())),
             },
             Err(e @ (VerifyError::Limit { sample, .. } | VerifyError::Collision { sample, .. })) => {
                 (sample, e.to_string())
             }
-            Err(e) => return Err(format!("sequence verification failed: {e}")),
+            Err(e) => return Err(failed(e.to_string())),
         };
         match window_of(&starts, &ends, &overlaps, failed_at.0) {
             Some(i) => overlaps[i] = shrink(overlaps[i]),
-            None => return Err(format!("sequence verification failed: {}", failed_at.1)),
+            None => return Err(failed(failed_at.1)),
         }
     }
-    Err("sequence verification failed: no blend window passed the checks".into())
+    Err(failed("no blend window passed the checks".into()))
 }

@@ -99,6 +99,18 @@ pub enum PlanError {
         /// Penetration depth (mm, positive).
         depth: f64,
     },
+    /// An error of one segment of a `segments` request whose own shape cannot name the
+    /// segment (a collision of its endpoint, a deadline or a cancel while it was planned): the
+    /// inner error's code, the segment in the message, the field and the details.
+    #[error("segment {index}: {error}")]
+    InSegment {
+        /// The segment's index in `segments`.
+        index: usize,
+        /// The request field at fault, e.g. `segments[2].goal`, when there is one.
+        field: Option<String>,
+        /// The error as the segment's planning gave it.
+        error: Box<PlanError>,
+    },
     /// Arm mode: a link of the start or goal configuration touches an obstacle
     /// (`START_IN_COLLISION` / `GOAL_IN_COLLISION`), the pair named.
     #[error("the {endpoint} is in collision: link {link_name} against obstacle {obstacle}{}, {:.3} mm deep",
@@ -140,9 +152,22 @@ impl PlanError {
         }
     }
 
+    /// The same error with the deadline of a [`PlanError::TimedOut`] (also one inside a
+    /// segment) set to `deadline_ms` (ms), e.g. the caller's rather than what was left of it.
+    pub fn with_deadline_ms(self, deadline_ms: u64) -> Self {
+        match self {
+            PlanError::TimedOut { .. } => PlanError::TimedOut { deadline_ms },
+            PlanError::InSegment { index, field, error } => {
+                PlanError::InSegment { index, field, error: Box::new(error.with_deadline_ms(deadline_ms)) }
+            }
+            other => other,
+        }
+    }
+
     /// The machine-readable code.
     pub fn code(&self) -> ErrorCode {
         match self {
+            PlanError::InSegment { error, .. } => error.code(),
             PlanError::InvalidRequest { .. } => ErrorCode::InvalidRequest,
             PlanError::StartInCollision { .. } => ErrorCode::StartInCollision,
             PlanError::GoalInCollision { .. } => ErrorCode::GoalInCollision,
@@ -163,6 +188,7 @@ impl PlanError {
     /// The request field at fault, when there is one.
     pub fn field(&self) -> Option<&str> {
         match self {
+            PlanError::InSegment { field, .. } => field.as_deref(),
             PlanError::InvalidRequest { field, .. } => Some(field),
             PlanError::StartInCollision { .. } | PlanError::StartUnreachable { .. } => Some("start"),
             PlanError::GoalInCollision { .. } | PlanError::GoalUnreachable { .. } => Some("goal"),
@@ -176,6 +202,15 @@ impl PlanError {
     /// Machine-readable numbers for the caller.
     pub fn details(&self) -> Option<Value> {
         match self {
+            PlanError::InSegment { index, error, .. } => {
+                let mut details = match error.details() {
+                    Some(Value::Object(m)) => m,
+                    Some(other) => serde_json::Map::from_iter([("detail".to_owned(), other)]),
+                    None => serde_json::Map::new(),
+                };
+                details.insert("segment".into(), json!(index));
+                Some(Value::Object(details))
+            }
             PlanError::StartInCollision { sphere, link, distance }
             | PlanError::GoalInCollision { sphere, link, distance } => {
                 Some(json!({ "sphere": sphere, "link": link, "distance_mm": distance }))

@@ -1,7 +1,9 @@
 //! `segments` in the pipeline: plan every segment in order from the previous goal (PTP with the
 //! arm-mode planner, LIN along the straight tool line), time each rest to rest, and compose them
 //! into one continuous trajectory that stops at zero-radius goals and blends past the others
-//! ([`crate::motion::sequence`]); the result says where each segment lies in it.
+//! ([`crate::motion::sequence`]); the result says where each segment lies in it. The deadline
+//! and the cancel flag are checked before every segment (the error names the segment) and by
+//! the composer.
 
 use std::time::Instant;
 
@@ -20,7 +22,7 @@ use crate::motion::collision::CollisionModel;
 use crate::motion::deliver::{Delivered, deliver};
 use crate::motion::endpoint::{orientation_of, resolve_joints};
 use crate::motion::lin::LinSettings;
-use crate::motion::sequence::{BLEND_SCALE, Composition, Part, SequenceLimits, compose};
+use crate::motion::sequence::{BLEND_SCALE, ComposeError, Composition, Part, SequenceLimits, compose};
 use crate::planning::RunControl;
 
 /// One planned segment: its joint polyline, its rest-to-rest trajectory, its search figures.
@@ -34,7 +36,12 @@ struct Planned {
     evaluations: u64,
 }
 
-/// `error` of segment `index`, its field or details naming the segment.
+/// `error` of segment `index`, naming the segment: in the field of a `goal` field's
+/// `INVALID_REQUEST` (`segments[i].goal…`) and in the message of any other; in the message and
+/// the details of the errors that carry details; every other error (an endpoint in collision,
+/// a deadline or a cancel while the segment was planned) wrapped in [`PlanError::InSegment`],
+/// whose field names the segment's goal (or the previous one's, for the segment's start).
+/// The code is always the error's own.
 fn in_segment(index: usize, error: PlanError) -> PlanError {
     let tag = |details: Value| {
         let mut d = match details {
@@ -44,20 +51,35 @@ fn in_segment(index: usize, error: PlanError) -> PlanError {
         d.insert("segment".into(), json!(index));
         Value::Object(d)
     };
+    let named = |message: String| format!("segment {index}: {message}");
     match error {
         PlanError::InvalidRequest { field, message } if field.starts_with("goal") => {
             PlanError::InvalidRequest { field: format!("segments[{index}].{field}"), message }
         }
+        PlanError::InvalidRequest { field, message } => PlanError::InvalidRequest { field, message: named(message) },
         PlanError::PlanningFailed { message, details } => {
-            PlanError::PlanningFailed { message: format!("segment {index}: {message}"), details: tag(details) }
+            PlanError::PlanningFailed { message: named(message), details: tag(details) }
         }
         PlanError::GoalUnreachable { message, details } => {
-            PlanError::GoalUnreachable { message: format!("segment {index}: {message}"), details: tag(details) }
+            PlanError::GoalUnreachable { message: named(message), details: tag(details) }
+        }
+        PlanError::StartUnreachable { message, details } => {
+            PlanError::StartUnreachable { message: named(message), details: tag(details) }
         }
         PlanError::NoIkSolution { endpoint, message, details } => {
-            PlanError::NoIkSolution { endpoint, message: format!("segment {index}: {message}"), details: tag(details) }
+            PlanError::NoIkSolution { endpoint, message: named(message), details: tag(details) }
         }
-        other => other,
+        PlanError::Internal(message) => PlanError::Internal(named(message)),
+        e @ PlanError::InSegment { .. } => e,
+        other => {
+            let field = other.field().map(|f| match (f, index) {
+                ("goal", _) => format!("segments[{index}].goal"),
+                ("start", 0) => "start".to_owned(),
+                ("start", _) => format!("segments[{}].goal", index - 1),
+                (f, _) => f.to_owned(),
+            });
+            PlanError::InSegment { index, field, error: Box::new(other) }
+        }
     }
 }
 
@@ -89,7 +111,15 @@ pub fn plan_sequence(
     let mut previous = start.clone();
     let mut planned: Vec<Planned> = Vec::with_capacity(segments.len());
     let mut samples = 1usize;
+    let timed_out = || PlanError::TimedOut { deadline_ms: request.deadline_ms.unwrap_or(0) };
+    let passed = || deadline.is_some_and(|d| Instant::now() >= d);
     for (index, segment) in segments.iter().enumerate() {
+        if passed() {
+            return Err(in_segment(index, timed_out()));
+        }
+        if control.cancelled() {
+            return Err(in_segment(index, PlanError::Cancelled));
+        }
         let blend_next = segment.blend_radius > 0.0;
         let blend_prev = index > 0 && segments[index - 1].blend_radius > 0.0;
         let step =
@@ -128,20 +158,27 @@ pub fn plan_sequence(
                 blend_radius: s.blend_radius,
             })
             .collect();
-        compose(&arm, &model, &parts, &limits)
+        compose(&arm, &model, &parts, &limits, deadline)
     };
     let score = |c: &Composition| {
         let kept = c.overlaps.iter().zip(segments).filter(|(m, s)| **m > 0 && s.blend_radius > 0.0).count();
         (kept, -c.trajectory.duration)
     };
     let mut best = compose_with(&|_| false);
+    if matches!(best, Err(ComposeError::Deadline)) {
+        return Err(timed_out());
+    }
     if planned.iter().any(|p| p.half.is_some()) {
         let lost: Vec<usize> = match &best {
             Ok(c) => (0..segments.len()).filter(|&i| segments[i].blend_radius > 0.0 && c.overlaps[i] == 0).collect(),
             Err(_) => (0..segments.len()).filter(|&i| segments[i].blend_radius > 0.0).collect(),
         };
         let near_lost = |k: usize| lost.contains(&k) || (k > 0 && lost.contains(&(k - 1)));
-        for candidate in [compose_with(&near_lost), compose_with(&|_| true)] {
+        for half in [&near_lost as &dyn Fn(usize) -> bool, &|_| true] {
+            let candidate = compose_with(half);
+            if matches!(candidate, Err(ComposeError::Deadline)) {
+                return Err(timed_out());
+            }
             best = match (best, candidate) {
                 (Ok(b), Ok(c)) => Ok(if score(&c) > score(&b) { c } else { b }),
                 (Err(_), c) => c,
@@ -149,9 +186,9 @@ pub fn plan_sequence(
             };
         }
     }
-    let composed = best.map_err(|message| PlanError::PlanningFailed {
+    let composed = best.map_err(|e| PlanError::PlanningFailed {
         details: json!({ "stage": "sequence", "segments": segments.len() }),
-        message,
+        message: e.to_string(),
     })?;
     let dt = request.dt;
     let mut warnings = Vec::new();
