@@ -5,7 +5,8 @@
 //! by the first, second and third differences of the positions; the acceleration continuous
 //! (the reported accelerations change by at most `J dt` per sample); rest at both ends; no stop
 //! in between (the finite-difference speed, once above 1e-3 of its peak, stays above it until
-//! the end); LIN samples within 0.1 mm / 0.1 mrad of the line. Each duration is printed beside
+//! the end) for a LIN move and a gentle curve, fewer stops than inner waypoints with sharp
+//! corners; LIN samples within 0.1 mm / 0.1 mrad of the line. Each duration is printed beside
 //! the stop-at-every-waypoint timing's (`-- --nocapture`).
 
 use eyrie::kinematics::ArmSpec;
@@ -23,8 +24,14 @@ use dh_support::fk;
 const START: [f64; 6] = [0.3, -1.2, 1.4, -0.6, 1.1, 0.4];
 const DT: f64 = 0.004;
 
-/// The checks of the module doc on `traj` under limits `v`, `a`, `j` (rad/s, rad/s², rad/s³).
-fn assert_blended(name: &str, traj: &Trajectory, (v, a, j): (&[f64], &[f64], &[f64]), (start, goal): (&[f64], &[f64])) {
+/// The checks of the module doc on `traj` under limits `v`, `a`, `j` (rad/s, rad/s², rad/s³),
+/// but the stops: how many times it stops between its ends.
+fn assert_blended(
+    name: &str,
+    traj: &Trajectory,
+    (v, a, j): (&[f64], &[f64], &[f64]),
+    (start, goal): (&[f64], &[f64]),
+) -> usize {
     let p = &traj.points;
     let n = p.len();
     assert!(n > 10, "{name}: {n} samples");
@@ -59,9 +66,8 @@ fn assert_blended(name: &str, traj: &Trajectory, (v, a, j): (&[f64], &[f64], &[f
     let floor = 1e-3 * speed.iter().copied().fold(0.0, f64::max);
     let first = speed.iter().position(|&s| s > floor).expect("moves");
     let last = speed.iter().rposition(|&s| s > floor).expect("moves");
-    for (k, s) in speed.iter().enumerate().take(last).skip(first) {
-        assert!(*s > floor, "{name}: stops at sample {k} ({s} rad/s, peak/1000 = {floor})");
-    }
+    // Stops: maximal runs of samples at most `floor` between the first and last above it.
+    (first..last).filter(|&k| speed[k] <= floor && speed[k - 1] > floor).count()
 }
 
 /// The duration (s) of the stop-at-every-waypoint timing of `joints` on the same clock.
@@ -95,7 +101,8 @@ fn a_jerk_limited_lin_passes_its_subdivision_without_stopping_and_stays_on_the_l
     let joints = result.path.joints.as_ref().expect("joints");
     assert!(joints.len() > 3, "a LIN has a subdivision: {} waypoints", joints.len());
     let goal_q = &traj.points[traj.points.len() - 1].positions;
-    assert_blended("lin", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&START, goal_q));
+    let stops = assert_blended("lin", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&START, goal_q));
+    assert_eq!(stops, 0, "a LIN move through its subdivision stops");
     let d = p1 - p0;
     for (k, s) in traj.points.iter().enumerate() {
         let (p, r) = fk(&arm, &s.positions);
@@ -127,14 +134,16 @@ fn a_jerk_limited_joint_path_passes_its_corners_without_stopping() {
     let delivered = deliver(&arm, &model, &joints, 1.0, 1.0, DT).expect("delivered");
     assert_eq!(delivered.timing, TimingMethod::JerkBlended);
     let traj = &delivered.trajectory;
-    assert_blended("ptp", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&joints[0], &joints[4]));
+    let stops =
+        assert_blended("ptp", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&joints[0], &joints[4]));
+    assert_eq!(stops, 0, "a gentle curve stops");
     let before = stopping_duration(&arm, &joints, &jerk);
     eprintln!("joint path, 5 waypoints: {:.3} s through them, {before:.3} s stopping at each", traj.duration);
     assert!(traj.duration < before, "no faster than stopping: {} s vs {before} s", traj.duration);
 }
 
 #[test]
-fn sharp_corners_keep_the_faster_of_passing_and_stopping() {
+fn sharp_corners_stop_only_where_that_is_faster() {
     let mut arm = ArmSpec::paper();
     let jerk = vec![60.0; 6];
     arm.max_jerk = Some(jerk.clone());
@@ -154,7 +163,10 @@ fn sharp_corners_keep_the_faster_of_passing_and_stopping() {
     );
     assert!(traj.duration <= before, "slower than stopping: {} s vs {before} s", traj.duration);
     if delivered.timing == TimingMethod::JerkBlended {
-        assert_blended("sharp", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&joints[0], &joints[3]));
+        let stops =
+            assert_blended("sharp", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&joints[0], &joints[3]));
+        assert!(stops < joints.len() - 2, "stops at {stops} of {} inner waypoints", joints.len() - 2);
+        eprintln!("  stops at {stops} of the {} inner waypoints", joints.len() - 2);
     }
 }
 

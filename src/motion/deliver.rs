@@ -8,14 +8,13 @@
 //! polyline timing ([`time_path`], at rest at every waypoint) is used and verified in turn.
 //!
 //! **Under a jerk limit** (the arm's `max_jerk`), a path with inner waypoints is first timed
-//! through them without stopping: one jerk-limited S-curve along a C² spline through the
-//! waypoints ([`time_path_jerk_blended`]). The spline leaves the certified polyline, so it is
-//! returned only when it is faster than stopping at every waypoint and its samples pass
-//! [`verify_trajectory`] and [`verify_clock`]. Otherwise (and for a straight move, and when no
-//! blend size is given) the jerk-limited S-curves that stop at every waypoint
-//! ([`time_path_jerk`]) are used: they stay on the polyline. (One S-curve along the whole
-//! spline is bounded by its sharpest corner, so a few waypoints with sharp corners can be
-//! faster with stops; a dense, smooth path such as a LIN motion's is much faster without.)
+//! through them: jerk-limited S-curves along C² splines through the waypoints, stopping only
+//! at the waypoints where that is faster ([`time_path_jerk_blended`]; a LIN motion's dense
+//! subdivision is one spline without any stop). The splines leave the certified polyline, so
+//! the motion is returned only when it is faster than stopping at every waypoint and its
+//! samples pass [`verify_trajectory`] and [`verify_clock`]. Otherwise (and for a straight move,
+//! and when no blend size is given) the jerk-limited S-curves that stop at every waypoint
+//! ([`time_path_jerk`]) are used: they stay on the polyline.
 //! Every delivery is also checked for the controller's clock and the jerk
 //! ([`verify_clock`]).
 
@@ -110,7 +109,13 @@ pub fn deliver_with(
             time_path_jerk(joints, v, a, j, velocity_scaling, acceleration_scaling, dt, MAX_TRAJECTORY_POINTS)
                 .map_err(|e| e.to_string())?;
         if !deviations.is_empty()
-            && let Ok(Some(timed)) = time_path_jerk_blended(joints, (v, a, j), velocity_scaling, acceleration_scaling)
+            && let Ok(Some(timed)) = time_path_jerk_blended(
+                joints,
+                (v, a, j),
+                (velocity_scaling, acceleration_scaling),
+                dt,
+                MAX_TRAJECTORY_POINTS,
+            )
             && timed.duration() < stopping.duration()
             && let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings)
         {

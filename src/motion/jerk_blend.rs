@@ -14,7 +14,8 @@
 //! largest value) and `A` (fractions of the largest the `V` leaves), the `J` they leave gives
 //! the S-curve, and the shortest one is kept. At rest at both ends (`u̇ = ü = 0`).
 //!
-//! The spline leaves the certified polyline (it passes through its waypoints, not along its
+//! [`super::jerk_chain`] decides which waypoints a motion stops at (runs of these splines). The
+//! spline leaves the certified polyline (it passes through its waypoints, not along its
 //! edges), so [`super::deliver`] verifies the samples against the continuous collision
 //! certificate and falls back to stopping at every waypoint ([`super::jerk_timing`]).
 
@@ -64,10 +65,13 @@ impl JerkSpline {
     /// `None` with fewer than three distinct waypoints (a straight move keeps its exact
     /// S-curve) or when the spline's curvature leaves no room for motion.
     pub fn new(path: &[Vec<Real>], vmax: &[Real], amax: &[Real], jmax: &[Real]) -> Option<Self> {
+        Self::through(path, vmax, amax, jmax).filter(|s| s.spline.pieces() >= 2)
+    }
+
+    /// As [`JerkSpline::new`], two distinct waypoints included (the spline is then their chord,
+    /// and the S-curve the straight move's).
+    pub fn through(path: &[Vec<Real>], vmax: &[Real], amax: &[Real], jmax: &[Real]) -> Option<Self> {
         let spline = JointSpline::new(path)?;
-        if spline.pieces() < 2 {
-            return None;
-        }
         let bounds: Vec<PieceBounds> = (0..spline.pieces()).map(|i| spline.piece_bounds(i)).collect();
         let top_speed = min_room(&bounds, vmax, |_, _| 0.0);
         let mut best: Option<SCurve> = None;

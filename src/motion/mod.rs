@@ -12,6 +12,7 @@ pub mod error;
 pub mod export;
 pub mod follow;
 pub mod jerk_blend;
+pub mod jerk_chain;
 pub mod jerk_timing;
 pub mod lin;
 pub mod phase;

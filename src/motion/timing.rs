@@ -21,7 +21,7 @@
 //! (TOTG with zero blend radius); it is the fallback.
 
 use super::blend::{BlendedPath, Jet};
-use super::jerk_blend::JerkSpline;
+use super::jerk_chain::JerkChain;
 use super::jerk_timing::JerkPath;
 use super::phase::Profile;
 use crate::math::Real;
@@ -73,8 +73,8 @@ pub enum TimingMethod {
     },
     /// Jerk-limited S-curves, at rest at every waypoint, on the `dt` grid ([`time_path_jerk`]).
     JerkLimited,
-    /// Jerk-limited, through the inner waypoints without stopping: one S-curve along a C²
-    /// spline through them ([`time_path_jerk_blended`]).
+    /// Jerk-limited, through the inner waypoints: S-curves along C² splines through them,
+    /// stopping only where that is faster, on the `dt` grid ([`time_path_jerk_blended`]).
     JerkBlended,
 }
 
@@ -83,7 +83,7 @@ enum Kind {
     Polyline(Vec<Piece>),
     Blended { path: Box<BlendedPath>, profile: Box<Profile>, max_deviation: Real },
     Jerk(Box<JerkPath>),
-    JerkBlended(Box<JerkSpline>),
+    JerkBlended(Box<JerkChain>),
 }
 
 /// A time-parameterised joint path, evaluated analytically.
@@ -188,16 +188,18 @@ pub fn time_path_blended(
     })
 }
 
-/// Times `path` (rad) with one jerk-limited S-curve along a C² spline through its waypoints,
-/// passing the inner ones without stopping ([`super::jerk_blend`]); limits scaled as in
-/// [`time_path_jerk`]. `None` when the path has fewer than three distinct waypoints (a
-/// straight move is timed by [`time_path_jerk`] alone) or the spline leaves no room for motion.
-/// Sampled on the `dt` grid by the uniform time scaling of [`TimedPath::sampled`].
+/// Times `path` (rad) with jerk-limited S-curves along C² splines through its waypoints,
+/// passing the inner ones without stopping except where stopping is faster
+/// ([`super::jerk_chain`], [`super::jerk_blend`]), on a `dt` (s) grid of at most `max_points`
+/// samples; limits scaled as in [`time_path_jerk`]. `None` when the path has fewer than three
+/// distinct waypoints (a straight move is timed by [`time_path_jerk`] alone), when stopping at
+/// every waypoint is the fastest, or when more samples would be needed.
 pub fn time_path_jerk_blended(
     path: &[Vec<Real>],
     (max_velocity, max_acceleration, max_jerk): (&[Real], &[Real], &[Real]),
-    velocity_scaling: Real,
-    acceleration_scaling: Real,
+    (velocity_scaling, acceleration_scaling): (Real, Real),
+    dt: Real,
+    max_points: usize,
 ) -> Result<Option<TimedPath>, TimingError> {
     let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let jmax: Vec<Real> = max_jerk.iter().map(|j| j * acceleration_scaling).collect();
@@ -206,11 +208,11 @@ pub fn time_path_jerk_blended(
             return Err(TimingError::BadJerk { joint, jerk });
         }
     }
-    let Some(spline) = JerkSpline::new(path, &vmax, &amax, &jmax) else { return Ok(None) };
+    let Some(chain) = JerkChain::new(path, (&vmax, &amax, &jmax), dt, max_points) else { return Ok(None) };
     Ok(Some(TimedPath {
-        duration: spline.duration(),
-        end: spline.end().to_vec(),
-        kind: Kind::JerkBlended(Box::new(spline)),
+        duration: chain.duration(),
+        end: chain.end().to_vec(),
+        kind: Kind::JerkBlended(Box::new(chain)),
     }))
 }
 
@@ -333,15 +335,16 @@ impl TimedPath {
                 }
             }
             Kind::Jerk(jerk) => jerk.sample(t),
-            Kind::JerkBlended(spline) => spline.sample(t),
+            Kind::JerkBlended(chain) => chain.sample(t),
         }
     }
 
-    /// Start and end times (s) of the motions between stops, when the timing stops at every
-    /// waypoint on the grid (jerk-limited); `None` otherwise.
+    /// Start and end times (s) of the motions between stops, for a jerk-limited timing (whose
+    /// stops are on the grid); `None` otherwise.
     pub fn motion_times(&self) -> Option<Vec<(Real, Real)>> {
         match &self.kind {
             Kind::Jerk(jerk) => Some(jerk.motion_times()),
+            Kind::JerkBlended(chain) => Some(chain.motion_times()),
             _ => None,
         }
     }
@@ -355,6 +358,7 @@ impl TimedPath {
         let max_points = max_points.max(2);
         let (mut dt, mut n) = match &self.kind {
             Kind::Jerk(jerk) => (jerk.dt(), jerk.periods()),
+            Kind::JerkBlended(chain) => (chain.dt(), chain.periods()),
             _ => (dt, grid_periods(self.duration, dt)),
         };
         // Saturating: a huge duration must not overflow the sample count.
