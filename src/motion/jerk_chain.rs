@@ -155,3 +155,30 @@ impl JerkChain {
         p
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::jerk_timing::JerkPath;
+
+    #[test]
+    fn a_straight_path_is_one_run_and_a_chain_is_never_slower_than_stopping() {
+        let (v, a, j, dt) = ([2.0, 2.0], [8.0, 8.0], [40.0, 40.0], 0.004);
+        let line = vec![vec![0.0, 0.0], vec![0.4, 0.2], vec![1.0, 0.5]];
+        let chain = JerkChain::new(&line, (&v, &a, &j), dt, 100_000).expect("a chain");
+        assert_eq!(chain.motion_times().len(), 1, "no stop on a straight line");
+        let corner = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0], vec![1.3, 1.2]];
+        let stopping = JerkPath::new(&corner, &v, &a, &j, dt, 100_000).expect("timed").periods();
+        if let Some(chain) = JerkChain::new(&corner, (&v, &a, &j), dt, 100_000) {
+            assert!(chain.periods() <= stopping, "{} periods, stopping {stopping}", chain.periods());
+            assert!(chain.motion_times().len() < corner.len() - 1, "stops at every waypoint");
+            let samples: Vec<_> = (0..=chain.periods()).map(|k| chain.sample(k as Real * dt)).collect();
+            for w in samples.windows(2) {
+                for ((a1, a0), limit) in w[1].accelerations.iter().zip(&w[0].accelerations).zip(&j) {
+                    let jerk = (a1 - a0) / dt;
+                    assert!(jerk.abs() <= limit * (1.0 + 1e-9), "jerk {jerk}");
+                }
+            }
+        }
+    }
+}
