@@ -215,7 +215,7 @@ fn certificate_never_certifies_an_edge_dense_sampling_finds_in_collision() {
 
 #[test]
 fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_checker() {
-    use eyrie::motion::robot_fast::{FAR_GAP, FastScene};
+    use eyrie::motion::robot_fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
     let robot = spheres_robot();
     let check = UrdfCheck::new(&read("ur5_spherized.urdf"));
     let disabled = disabled_pairs(&check, &read("ur5.srdf"));
@@ -254,7 +254,11 @@ fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_che
                 }
             }
             for (a, b) in fp.iter().zip(&gp) {
-                assert!((a - b).abs() < 1e-9);
+                // Exact where near; a lower bound where the link pair is culled.
+                assert!(*a <= b + 1e-9, "{a} > {b}");
+                if *b < SELF_FAR_GAP {
+                    assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+                }
             }
             let want = margin(&check, &disabled, &prims, &q, true) > 0.0;
             assert_eq!(model.is_free(&q, &mut pts), want, "scene {k} at {q:?}");

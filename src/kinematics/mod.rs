@@ -22,6 +22,7 @@ pub mod plan_robot;
 pub mod pose_error;
 pub mod reach;
 pub mod robot;
+pub mod robot_cache;
 pub mod robot_dh;
 pub mod robot_urdf;
 pub mod srdf;

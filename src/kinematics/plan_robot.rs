@@ -40,9 +40,10 @@ impl<'de> Deserialize<'de> for PlanRobot {
 }
 
 impl PlanRobot {
-    /// Builds the model of `input`.
+    /// Builds the model of `input` (or takes it from [`super::robot_cache`] when an equal
+    /// input was built lately).
     pub fn build(input: UrdfArm) -> Result<Self, KinematicsError> {
-        let model = Arc::new(input.build()?);
+        let model = super::robot_cache::build_cached(&input)?;
         Ok(Self { input, model })
     }
 

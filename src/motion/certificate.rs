@@ -51,6 +51,11 @@ pub struct MotionBound {
     first_moved: Vec<usize>,
     /// Made for a general robot's bodies rather than a D-H polyline.
     general: bool,
+    /// The self pairs' `(level, later)` of the model [`Self::for_model`] made this for (empty
+    /// otherwise), and per pair, per joint, the rate of [`Self::relative_movement`] (mm/rad,
+    /// 0 for the joints that do not count), flat, `dof` per pair.
+    pair_levels: Vec<(usize, usize)>,
+    pair_rates: Vec<Real>,
 }
 
 impl MotionBound {
@@ -81,18 +86,44 @@ impl MotionBound {
         let per_segment = (0..lengths.len())
             .map(|s| first_moved.iter().map(|&f| if s >= f { lengths[f..=s].iter().sum() } else { 0.0 }).collect())
             .collect();
-        Self { per_segment, first_moved, general: false }
+        Self { per_segment, first_moved, general: false, pair_levels: Vec::new(), pair_rates: Vec::new() }
     }
 
     /// The bounds of `model`'s bodies: [`Self::new`] for a D-H capsule model (bit for bit),
     /// the general chain bound of the module doc for a robot's bodies.
     pub fn for_model(model: &CollisionModel) -> Self {
-        match model.robot_bodies() {
+        let mut bound = match model.robot_bodies() {
             Some(r) => Self::for_bodies(r),
             None => {
                 let (convention, ad, tool) = model.dh_parts();
                 Self::from_dh(convention, &ad, tool)
             }
+        };
+        bound.pair_levels = model.pair_levels().to_vec();
+        bound.pair_rates = bound
+            .pair_levels
+            .iter()
+            .flat_map(|&(level, later)| {
+                let rates = &bound.per_segment[later];
+                bound.first_moved.iter().zip(rates).map(move |(f, r)| if *f > level { *r } else { 0.0 })
+            })
+            .collect();
+        bound
+    }
+
+    /// Per self pair of `model`, [`Self::relative_movement`] along the straight motion by `dq`
+    /// (rad) into `out` (mm): from the rates kept for the model when this bound was made for
+    /// one with the same pairs, the same values.
+    pub fn pair_movements(&self, model: &CollisionModel, dq: &[Real], out: &mut Vec<Real>) {
+        out.clear();
+        let levels = model.pair_levels();
+        if !self.pair_rates.is_empty() && self.pair_levels == levels {
+            let n = self.first_moved.len();
+            out.extend(
+                self.pair_rates.chunks_exact(n).map(|r| r.iter().zip(dq).map(|(r, d)| r * d.abs()).sum::<Real>()),
+            );
+        } else {
+            out.extend(levels.iter().map(|&(level, later)| self.relative_movement(level, later, dq)));
         }
     }
 
@@ -110,7 +141,13 @@ impl MotionBound {
             })
             .collect();
         per_segment.push((0..n).map(|j| reach(j, n) + r.chain.tip.origin.norm()).collect());
-        Self { per_segment, first_moved: (1..=n).collect(), general: true }
+        Self {
+            per_segment,
+            first_moved: (1..=n).collect(),
+            general: true,
+            pair_levels: Vec::new(),
+            pair_rates: Vec::new(),
+        }
     }
 
     /// Bound on how far any point of polyline segment `segment` moves along the straight
@@ -201,7 +238,12 @@ impl EdgeCheck {
 pub struct Scratch {
     pts: Vec<Vector>,
     q: Vec<Real>,
+    dq: Vec<Real>,
+    capsule_m: Vec<Real>,
+    pair_m: Vec<Real>,
+    /// The clearances measured by the current check: `store[..used]` (the rest are buffers).
     store: Vec<Clearances>,
+    used: usize,
     stack: Vec<(Real, Real, usize, usize)>,
     /// The two ends of the last motion [`certify_edge_reusing`] checked, with their clearances.
     known: Vec<(Vec<Real>, Clearances)>,
@@ -211,7 +253,16 @@ impl Scratch {
     /// The clearances measured at the end `qb` of the last motion [`certify_edge`] certified
     /// free (or reached a verdict on), if any.
     pub fn end_clearances(&self) -> Option<&Clearances> {
-        self.store.get(1)
+        self.store[..self.used].get(1)
+    }
+
+    /// A buffer for the next measurement: its index in `store`.
+    fn next_slot(&mut self) -> usize {
+        if self.used == self.store.len() {
+            self.store.push(Clearances::default());
+        }
+        self.used += 1;
+        self.used - 1
     }
 }
 
@@ -239,10 +290,14 @@ pub fn certify_edge_reusing(
     s: &mut Scratch,
 ) -> EdgeCheck {
     let check = certify(model, bound, qa, qb, s, true);
-    if s.store.len() >= 2 {
-        let [a, b] = [(qa, 0), (qb, 1)].map(|(q, i)| (q.to_vec(), s.store[i].clone()));
-        s.known.clear();
-        s.known.extend([a, b]);
+    if s.used >= 2 {
+        s.known.resize_with(2, Default::default);
+        for (k, q) in [qa, qb].into_iter().enumerate() {
+            let (known, store) = (&mut s.known[k], &s.store[k]);
+            known.0.clear();
+            known.0.extend_from_slice(q);
+            known.1.assign(store);
+        }
     }
     check
 }
@@ -262,24 +317,44 @@ fn certify(
         own = MotionBound::for_model(model);
         &own
     };
-    let dq: Vec<Real> = qa.iter().zip(qb).map(|(a, b)| b - a).collect();
-    let capsule_m: Vec<Real> = model.capsules().iter().map(|c| bound.segment_movement(c.segment, &dq)).collect();
-    let pair_m: Vec<Real> =
-        model.pair_levels().iter().map(|&(level, later)| bound.relative_movement(level, later, &dq)).collect();
-    s.store.clear();
+    let mut dq = std::mem::take(&mut s.dq);
+    dq.clear();
+    dq.extend(qa.iter().zip(qb).map(|(a, b)| b - a));
+    let mut capsule_m = std::mem::take(&mut s.capsule_m);
+    capsule_m.clear();
+    capsule_m.extend(model.capsules().iter().map(|c| bound.segment_movement(c.segment, &dq)));
+    let mut pair_m = std::mem::take(&mut s.pair_m);
+    bound.pair_movements(model, &dq, &mut pair_m);
+    let check = bisect(model, qa, qb, s, reuse, (&dq, &capsule_m, &pair_m));
+    (s.dq, s.capsule_m, s.pair_m) = (dq, capsule_m, pair_m);
+    check
+}
+
+/// The bisection of [`certify`], with the motion `dq` (rad) and the per-capsule and per-pair
+/// movement bounds (mm) of the whole motion.
+fn bisect(
+    model: &CollisionModel,
+    qa: &[Real],
+    qb: &[Real],
+    s: &mut Scratch,
+    reuse: bool,
+    (dq, capsule_m, pair_m): (&[Real], &[Real], &[Real]),
+) -> EdgeCheck {
+    s.used = 0;
     s.stack.clear();
     let measure = |t: Real, s: &mut Scratch| -> usize {
         s.q.clear();
-        s.q.extend(qa.iter().zip(&dq).map(|(a, d)| a + t * d));
-        let mut c = Clearances::default();
-        model.clearances_into(&s.q, &mut s.pts, &mut c);
-        s.store.push(c);
-        s.store.len() - 1
+        s.q.extend(qa.iter().zip(dq).map(|(a, d)| a + t * d));
+        let i = s.next_slot();
+        model.clearances_into(&s.q, &mut s.pts, &mut s.store[i]);
+        i
     };
     let known = |q: &[Real], s: &mut Scratch| -> Option<usize> {
-        let c = s.known.iter().find(|(k, _)| k.as_slice() == q)?.1.clone();
-        s.store.push(c);
-        Some(s.store.len() - 1)
+        let k = s.known.iter().position(|(k, _)| k.as_slice() == q)?;
+        let i = s.next_slot();
+        let (known, store) = (&s.known[k].1, &mut s.store[i]);
+        store.assign(known);
+        Some(i)
     };
     let ia = if reuse { known(qa, s) } else { None }.unwrap_or_else(|| measure(0.0, s));
     let ib = if reuse { known(qb, s) } else { None }.unwrap_or_else(|| measure(1.0, s));
@@ -295,13 +370,13 @@ fn certify(
     while let Some((t0, t1, i0, i1)) = s.stack.pop() {
         let w = t1 - t0;
         let (c0, c1) = (&s.store[i0], &s.store[i1]);
-        let capsules_ok = c0.capsule.iter().zip(&c1.capsule).zip(&capsule_m).all(|((a, b), m)| a + b > w * m);
-        let pairs_ok = c0.pair.iter().zip(&c1.pair).zip(&pair_m).all(|((a, b), m)| a + b > w * m);
+        let capsules_ok = c0.capsule.iter().zip(&c1.capsule).zip(capsule_m).all(|((a, b), m)| a + b > w * m);
+        let pairs_ok = c0.pair.iter().zip(&c1.pair).zip(pair_m).all(|((a, b), m)| a + b > w * m);
         if capsules_ok && pairs_ok {
             continue;
         }
         let tm = 0.5 * (t0 + t1);
-        if w < MIN_STEP || s.store.len() >= MAX_SAMPLES {
+        if w < MIN_STEP || s.used >= MAX_SAMPLES {
             return EdgeCheck::Uncertified { t: tm };
         }
         let im = measure(tm, s);
@@ -313,7 +388,7 @@ fn certify(
         s.stack.push((tm, t1, im, i1));
         s.stack.push((t0, tm, i0, im));
     }
-    EdgeCheck::Free { min_clearance, samples: s.store.len() }
+    EdgeCheck::Free { min_clearance, samples: s.used }
 }
 
 /// Certifies the joint polyline `path` edge by edge; the first failing edge's index and result,

@@ -117,6 +117,12 @@ pub struct Clearances {
 }
 
 impl Clearances {
+    /// Makes `self` equal to `other`, reusing its buffers.
+    pub fn assign(&mut self, other: &Clearances) {
+        self.capsule.clone_from(&other.capsule);
+        self.pair.clone_from(&other.pair);
+    }
+
     /// Smallest value over capsules and pairs (mm); `+inf` when there is nothing to hit.
     pub fn min(&self) -> Real {
         self.capsule.iter().chain(&self.pair).copied().fold(Real::INFINITY, Real::min)

@@ -60,7 +60,7 @@ pub fn certify_polyline<'p>(
         // The next stretch starts at `q`, whose clearances the certificate measured.
         match scratch.end_clearances() {
             Some(c) => {
-                anchor.clear.clone_from(c);
+                anchor.clear.assign(c);
                 anchor.reset(model, bound);
             }
             None => anchored = false,

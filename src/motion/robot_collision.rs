@@ -58,6 +58,52 @@ pub struct RobotBodies {
     pub pairs: Vec<(usize, usize)>,
     /// Per link with bodies, the body range `start..end` (bodies of a link are contiguous).
     pub groups: Vec<(usize, usize)>,
+    /// Per group, a ball holding all its bodies in their (common) moving frame.
+    pub group_balls: Vec<GroupBall>,
+    /// Per checked pair, the two links' insets added (mm).
+    pub pair_insets: Vec<Real>,
+    /// The checked pairs by link pair: contiguous ranges of [`Self::pairs`].
+    pub pair_blocks: Vec<PairBlock>,
+}
+
+/// A ball holding every body of one link, fixed in the link's moving frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupBall {
+    /// The moving frame carrying the link.
+    pub frame: usize,
+    /// Centre in that frame (mm).
+    pub center: Vec3,
+    /// Radius (mm).
+    pub radius: Real,
+}
+
+/// The checked pairs of one link pair: `pairs[start..end]`, between the bodies of groups `a`
+/// and `b`, with the links' insets added (mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairBlock {
+    /// Group (index into [`RobotBodies::groups`]) of the first bodies.
+    pub a: usize,
+    /// Group of the second bodies.
+    pub b: usize,
+    /// First pair.
+    pub start: usize,
+    /// One past the last pair.
+    pub end: usize,
+    /// The two links' insets added (mm).
+    pub inset: Real,
+}
+
+/// The ball holding `bodies` (all on one frame): centred on their boxes' middle.
+fn group_ball(bodies: &[Body]) -> GroupBall {
+    let mut lo = Vec3::repeat(Real::INFINITY);
+    let mut hi = Vec3::repeat(Real::NEG_INFINITY);
+    for b in bodies {
+        lo = lo.inf(&b.center.add_scalar(-b.radius));
+        hi = hi.sup(&b.center.add_scalar(b.radius));
+    }
+    let center = 0.5 * (lo + hi);
+    let radius = bodies.iter().map(|b| (b.center - center).norm() + b.radius).fold(0.0, Real::max);
+    GroupBall { frame: bodies[0].frame, center, radius }
 }
 
 /// The closest obstacle of a body: `(body, signed distance less clearance (mm), obstacle's
@@ -101,23 +147,39 @@ impl RobotBodies {
                 });
             }
         }
+        let groups: Vec<(usize, usize)> =
+            by_link.iter().filter(|b| !b.is_empty()).map(|b| (b[0], b[b.len() - 1] + 1)).collect();
+        let mut group_of = vec![usize::MAX; by_link.len()];
+        for (g, l) in by_link.iter().enumerate().filter(|(_, b)| !b.is_empty()).map(|(l, _)| l).enumerate() {
+            group_of[l] = g;
+        }
         let mut pairs = Vec::new();
+        let mut pair_blocks = Vec::new();
         if self_collision {
             for &(a, b) in &robot.self_pairs {
+                let start = pairs.len();
                 for &i in &by_link[a] {
                     for &j in &by_link[b] {
                         pairs.push(if bodies[i].frame <= bodies[j].frame { (i, j) } else { (j, i) });
                     }
                 }
+                if pairs.len() > start {
+                    let inset = robot.links[a].self_inset + robot.links[b].self_inset;
+                    pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
+                }
             }
         }
-        let groups = by_link.iter().filter(|b| !b.is_empty()).map(|b| (b[0], b[b.len() - 1] + 1)).collect();
+        let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
+        let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
         Self {
             chain: robot.chain.clone(),
             link_names: robot.links.iter().map(|l| l.name.clone()).collect(),
             bodies,
             pairs,
             groups,
+            group_balls,
+            pair_insets,
+            pair_blocks,
         }
     }
 

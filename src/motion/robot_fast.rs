@@ -6,12 +6,16 @@
 //!
 //! A culled solid still gives every ball of the link a lower bound (the gap between the link's
 //! box and the solid's box, capped), so the certificate's per-body clearances stay lower bounds.
+//! Self pairs are culled alike by link pair: the gap between the balls holding the two links
+//! ([`super::robot_collision::GroupBall`]) is a lower bound of every pair's distance between
+//! them, used as it is when farther than [`SELF_FAR_GAP`], and the verdict skips a link pair
+//! whose holding balls do not overlap.
 
 use std::cell::RefCell;
 
 use parry3d_f64::math::Vector;
 
-use super::robot_collision::RobotBodies;
+use super::robot_collision::{PairBlock, RobotBodies};
 use crate::geometry::point_solid::PointSolid;
 use crate::geometry::{Solids, Sphere};
 use crate::kinematics::Frame;
@@ -20,6 +24,9 @@ use crate::math::Real;
 /// Beyond this gap (mm) between a link's box and a solid's box, the gap stands in for every
 /// ball's distance (a lower bound; the certificate needs no more when this far).
 pub const FAR_GAP: Real = 150.0;
+/// Beyond this gap (mm, insets added) between the balls holding two links, the gap stands in
+/// for the distance of every checked pair between them (a lower bound).
+pub const SELF_FAR_GAP: Real = 150.0;
 
 /// A request's obstacles laid out for the hot loop.
 #[derive(Debug, Clone, Default)]
@@ -53,9 +60,17 @@ impl FastScene {
     }
 }
 
+/// World balls of the current configuration: `[x, y, z, radius]` (mm).
+struct Placed {
+    /// Every body's ball.
+    balls: Vec<[Real; 4]>,
+    /// Every group's holding ball.
+    groups: Vec<[Real; 4]>,
+}
+
 thread_local! {
-    /// World ball centres and radii of the current configuration.
-    static BALLS: RefCell<Vec<[Real; 4]>> = const { RefCell::new(Vec::new()) };
+    /// The balls of the configuration being checked.
+    static PLACED: RefCell<Placed> = const { RefCell::new(Placed { balls: Vec::new(), groups: Vec::new() }) };
 }
 
 #[inline]
@@ -80,6 +95,25 @@ impl RobotBodies {
             balls.push([c.x, c.y, c.z, b.radius]);
         }
         flange
+    }
+
+    /// Frames for `q` (rad); body and group balls (world) into `placed`; the flange frame.
+    fn place_balls(&self, q: &[Real], frames: &mut [Frame], placed: &mut Placed) -> Frame {
+        let flange = self.balls_into(q, frames, &mut placed.balls);
+        placed.groups.clear();
+        for g in &self.group_balls {
+            let f = &frames[g.frame];
+            let c = f.rotation * g.center + f.origin;
+            placed.groups.push([c.x, c.y, c.z, g.radius]);
+        }
+        flange
+    }
+
+    /// A lower bound of the distance (mm, insets added) of every pair of `block`.
+    #[inline]
+    fn block_gap(block: &PairBlock, groups: &[[Real; 4]]) -> Real {
+        let (a, b) = (&groups[block.a], &groups[block.b]);
+        dist(a, &[b[0], b[1], b[2]]) - a[3] - b[3] + block.inset
     }
 
     /// The box of the balls `range` (mm).
@@ -107,8 +141,9 @@ impl RobotBodies {
         pair_out: &mut Vec<Real>,
     ) {
         let mut frames = [Frame::identity(); crate::kinematics::arm::MAX_JOINTS + 1];
-        BALLS.with_borrow_mut(|balls| {
-            let flange = self.balls_into(q, &mut frames, balls);
+        PLACED.with_borrow_mut(|placed| {
+            let flange = self.place_balls(q, &mut frames, placed);
+            let balls = &placed.balls;
             pts.clear();
             pts.extend(frames[..=self.dof()].iter().map(|f| Vector::new(f.origin.x, f.origin.y, f.origin.z)));
             pts.push(Vector::new(flange.origin.x, flange.origin.y, flange.origin.z));
@@ -144,10 +179,20 @@ impl RobotBodies {
                 }
             }
             pair_out.clear();
-            pair_out.extend(self.pairs.iter().map(|&(i, j)| {
-                let (a, b) = (&balls[i], &balls[j]);
-                dist(a, &[b[0], b[1], b[2]]) - a[3] - b[3] + self.bodies[i].self_inset + self.bodies[j].self_inset
-            }));
+            pair_out.resize(self.pairs.len(), Real::INFINITY);
+            for block in &self.pair_blocks {
+                let out = &mut pair_out[block.start..block.end];
+                let gap = Self::block_gap(block, &placed.groups);
+                if gap > SELF_FAR_GAP {
+                    out.fill(gap);
+                    continue;
+                }
+                let pairs = self.pairs[block.start..block.end].iter().zip(&self.pair_insets[block.start..block.end]);
+                for (o, (&(i, j), inset)) in out.iter_mut().zip(pairs) {
+                    let (a, b) = (&balls[i], &balls[j]);
+                    *o = dist(a, &[b[0], b[1], b[2]]) - a[3] - b[3] + inset;
+                }
+            }
         });
     }
 
@@ -155,13 +200,19 @@ impl RobotBodies {
     /// overlaps at `q` (rad); stops at the first hit.
     pub fn fast_is_free(&self, q: &[Real], scene: &FastScene, solids: &Solids) -> bool {
         let mut frames = [Frame::identity(); crate::kinematics::arm::MAX_JOINTS + 1];
-        BALLS.with_borrow_mut(|balls| {
-            self.balls_into(q, &mut frames, balls);
-            for &(i, j) in &self.pairs {
-                let (a, b) = (&balls[i], &balls[j]);
-                let inset = self.bodies[i].self_inset + self.bodies[j].self_inset;
-                if dist(a, &[b[0], b[1], b[2]]) - a[3] - b[3] + inset <= 0.0 {
-                    return false;
+        PLACED.with_borrow_mut(|placed| {
+            self.place_balls(q, &mut frames, placed);
+            let balls = &placed.balls;
+            for block in &self.pair_blocks {
+                if Self::block_gap(block, &placed.groups) > 0.0 {
+                    continue;
+                }
+                let pairs = self.pairs[block.start..block.end].iter().zip(&self.pair_insets[block.start..block.end]);
+                for (&(i, j), inset) in pairs {
+                    let (a, b) = (&balls[i], &balls[j]);
+                    if dist(a, &[b[0], b[1], b[2]]) - a[3] - b[3] + inset <= 0.0 {
+                        return false;
+                    }
                 }
             }
             for &(start, end) in &self.groups {

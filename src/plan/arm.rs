@@ -32,6 +32,11 @@ pub fn tool_points(model: &CollisionModel, joints: &[Vec<Real>], step_mm: Real) 
     out
 }
 
+/// Step (mm) of [`tool_points`] for the reported tool-path length of a joint path: chords of
+/// about a quarter of it (5 mm) measure the tool's arc within a few µm per metre, at a tenth of
+/// the forward kinematics of a 2 mm step.
+pub const REPORT_STEP_MM: Real = 20.0;
+
 /// Length of the polyline `points` (mm).
 pub fn polyline_length(points: &[[Real; 3]]) -> Real {
     points.windows(2).map(|w| (0..3).map(|k| (w[1][k] - w[0][k]).powi(2)).sum::<Real>().sqrt()).sum()
@@ -42,7 +47,7 @@ fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance
     let mut pts = Vec::new();
     PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
-        length: polyline_length(&tool_points(model, joints, 2.0)),
+        length: polyline_length(&tool_points(model, joints, REPORT_STEP_MM)),
         min_clearance: min_clearance.is_finite().then_some(min_clearance),
         collision_free: free,
         joints: Some(joints.to_vec()),
@@ -130,9 +135,15 @@ pub fn plan_arm_mode(
             details: json!({ "dt": request.dt, "dt_used": delivered.dt }),
         });
     }
-    let optimizer_path =
-        joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free);
     let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
+    let optimizer_path = if plan.optimizer_joints == plan.joints && plan.optimizer_free {
+        PathReport {
+            min_clearance: plan.optimizer_min_clearance.is_finite().then_some(plan.optimizer_min_clearance),
+            ..path.clone()
+        }
+    } else {
+        joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free)
+    };
     Ok(PlanResult {
         algorithm: request.algorithm,
         seed: request.seed,
