@@ -93,9 +93,15 @@ impl PointSolid {
     /// the gap between the two bounding boxes (0 when they overlap).
     #[inline]
     pub fn box_gap(&self, lo: &[Real; 3], hi: &[Real; 3]) -> Real {
+        self.box_gap_squared(lo, hi).sqrt()
+    }
+
+    /// The square of [`Self::box_gap`] (mm²), for comparisons without the root.
+    #[inline]
+    pub fn box_gap_squared(&self, lo: &[Real; 3], hi: &[Real; 3]) -> Real {
         let g = |k: usize| (self.lo[k] - hi[k]).max(lo[k] - self.hi[k]).max(0.0);
         let (x, y, z) = (g(0), g(1), g(2));
-        (x * x + y * y + z * z).sqrt()
+        x * x + y * y + z * z
     }
 }
 

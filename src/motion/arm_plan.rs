@@ -13,7 +13,9 @@
 //!    [`POLISH_POPULATION`] eagles, [`POLISH_ITERATIONS`] iterations); the objective is
 //!    [`ArmObjective`] with [`super::arm_objective::LengthMetric::Joint`]. Its result (or the next of its final
 //!    memories) is taken only when certified and shorter. The run stops early once its best has
-//!    improved by less than [`STALL_IMPROVEMENT`] over [`STALL_ITERATIONS`] iterations.
+//!    improved by less than [`STALL_IMPROVEMENT`] over [`STALL_ITERATIONS`] iterations. A path
+//!    already within [`STALL_IMPROVEMENT`] of the straight joint motion (no path is shorter)
+//!    is not polished.
 //! 6. With `refine`, a last greedy shortcut; the answer is certified once more.
 
 use std::sync::atomic::Ordering;
@@ -204,10 +206,18 @@ pub fn plan_arm(
     let (short, shortened) = shorten(model, &bound, &found, &mut rng, deadline);
     let polished = polish(arm, model, &bound, &short, settings, control)?;
     let mut last = ShortenStats::default();
-    let joints =
-        if settings.refine { greedy_shortcut(model, &bound, &polished.joints, &mut last) } else { polished.joints };
-    let min_clearance = certify_path(model, &bound, &joints)
-        .map_err(|_| MotionError::Internal("the final path lost its certificate".into()))?;
+    let (joints, measured) = if settings.refine {
+        let joints = greedy_shortcut(model, &bound, &polished.joints, &mut last);
+        // No shortcut taken: the same path, whose certificate the polish has just computed.
+        (joints, polished.min_clearance.filter(|_| last.accepted == 0))
+    } else {
+        (polished.joints, polished.min_clearance)
+    };
+    let min_clearance = match measured {
+        Some(c) => c,
+        None => certify_path(model, &bound, &joints)
+            .map_err(|_| MotionError::Internal("the final path lost its certificate".into()))?,
+    };
     let length = joint_length(&joints);
     let details = json!({
         "planner": format!("rrt_connect+shortcut+{}", registry_name(settings.algorithm)),
@@ -250,6 +260,9 @@ fn ms_since(t: Instant) -> Real {
 /// What the polish returned.
 struct Polished {
     joints: Vec<Vec<Real>>,
+    /// The smallest clearance of `joints`' certificate (mm), when the polish certified exactly
+    /// that path.
+    min_clearance: Option<Real>,
     optimizer_joints: Vec<Vec<Real>>,
     optimizer_score: Score,
     optimizer_free: bool,
@@ -286,20 +299,30 @@ fn polish(
 ) -> Result<Polished, MotionError> {
     let began = Instant::now();
     let before = joint_length(path);
-    // Only a path returned unchanged needs its clearance (the caller certifies the answer).
-    let unchanged = |why: &str, evaluations: u64, curve: Vec<Real>, probe: Option<&ArmObjective<'_>>| Polished {
-        joints: path.to_vec(),
-        optimizer_joints: path.to_vec(),
-        optimizer_score: probe.map_or(Score { length: before, penetration: 0.0 }, |o| o.score_path(path)),
-        optimizer_free: true,
-        optimizer_min_clearance: certify_path(model, bound, path).unwrap_or(0.0),
-        curve,
-        evaluations,
-        details: json!({ "accepted": false, "reason": why, "evaluations": evaluations, "length_rad": before,
+    // A path returned unchanged: its certificate gives the answer its clearance.
+    let unchanged = |why: &str, evaluations: u64, curve: Vec<Real>, probe: Option<&ArmObjective<'_>>| {
+        let check = certify_path(model, bound, path).ok();
+        Polished {
+            joints: path.to_vec(),
+            min_clearance: check,
+            optimizer_joints: path.to_vec(),
+            optimizer_score: probe.map_or(Score { length: before, penetration: 0.0 }, |o| o.score_path(path)),
+            optimizer_free: true,
+            optimizer_min_clearance: check.unwrap_or(0.0),
+            curve,
+            evaluations,
+            details: json!({ "accepted": false, "reason": why, "evaluations": evaluations, "length_rad": before,
                          "ms": ms_since(began) }),
+        }
     };
     if path.len() <= 2 {
         return Ok(unchanged("single edge", 0, Vec::new(), None));
+    }
+    // No path is shorter than the straight joint motion: when the path is within
+    // STALL_IMPROVEMENT of it, the polish could not gain what its stall test asks of it.
+    let straight = super::shorten::joint_distance(&path[0], &path[path.len() - 1]);
+    if before - straight < STALL_IMPROVEMENT * before {
+        return Ok(unchanged("near the straight motion", 0, Vec::new(), None));
     }
     let interior = (path.len() - 2).max(settings.waypoints.min(POLISH_MAX_VERTICES));
     if interior > POLISH_MAX_VERTICES {
@@ -341,12 +364,12 @@ fn polish(
         } else {
             certify_path(model, bound, &candidate)
         };
-        if check.is_ok() {
-            accepted = Some(candidate);
+        if let Ok(c) = check {
+            accepted = Some((candidate, c));
             break;
         }
     }
-    let after = accepted.as_ref().map_or(before, |p| joint_length(p));
+    let after = accepted.as_ref().map_or(before, |(p, _)| joint_length(p));
     let details = json!({
         "accepted": accepted.is_some(),
         "evaluations": outcome.evaluations,
@@ -357,8 +380,13 @@ fn polish(
         "length_rad": after,
         "ms": ms_since(began),
     });
+    let (joints, min_clearance) = match accepted {
+        Some((p, c)) => (p, Some(c)),
+        None => (path.to_vec(), None),
+    };
     Ok(Polished {
-        joints: accepted.unwrap_or_else(|| path.to_vec()),
+        joints,
+        min_clearance,
         optimizer_score: objective.score_path(&best_path),
         optimizer_free: best_check.is_ok(),
         optimizer_min_clearance: best_check.unwrap_or(Real::NEG_INFINITY),

@@ -111,17 +111,23 @@ impl MotionBound {
         bound
     }
 
+    /// Per self pair of `model` (in order), per joint, the rate of [`Self::relative_movement`]
+    /// (mm/rad, 0 for a joint that does not count), flat: when this bound was made by
+    /// [`Self::for_model`] for a model with the same pairs.
+    pub fn pair_rates_for(&self, model: &CollisionModel) -> Option<&[Real]> {
+        let levels = model.pair_levels();
+        (!levels.is_empty() && self.pair_levels == levels).then_some(self.pair_rates.as_slice())
+    }
+
     /// Per self pair of `model`, [`Self::relative_movement`] along the straight motion by `dq`
     /// (rad) into `out` (mm): from the rates kept for the model when this bound was made for
     /// one with the same pairs, the same values.
     pub fn pair_movements(&self, model: &CollisionModel, dq: &[Real], out: &mut Vec<Real>) {
         out.clear();
         let levels = model.pair_levels();
-        if !self.pair_rates.is_empty() && self.pair_levels == levels {
+        if let Some(rates) = self.pair_rates_for(model) {
             let n = self.first_moved.len();
-            out.extend(
-                self.pair_rates.chunks_exact(n).map(|r| r.iter().zip(dq).map(|(r, d)| r * d.abs()).sum::<Real>()),
-            );
+            out.extend(rates.chunks_exact(n).map(|r| r.iter().zip(dq).map(|(r, d)| r * d.abs()).sum::<Real>()));
         } else {
             out.extend(levels.iter().map(|&(level, later)| self.relative_movement(level, later, dq)));
         }
@@ -370,9 +376,9 @@ fn bisect(
     while let Some((t0, t1, i0, i1)) = s.stack.pop() {
         let w = t1 - t0;
         let (c0, c1) = (&s.store[i0], &s.store[i1]);
-        let capsules_ok = c0.capsule.iter().zip(&c1.capsule).zip(capsule_m).all(|((a, b), m)| a + b > w * m);
-        let pairs_ok = c0.pair.iter().zip(&c1.pair).zip(pair_m).all(|((a, b), m)| a + b > w * m);
-        if capsules_ok && pairs_ok {
+        let capsules_ok = || c0.capsule.iter().zip(&c1.capsule).zip(capsule_m).all(|((a, b), m)| a + b > w * m);
+        let pairs_ok = || c0.pair.iter().zip(&c1.pair).zip(pair_m).all(|((a, b), m)| a + b > w * m);
+        if capsules_ok() && pairs_ok() {
             continue;
         }
         let tm = 0.5 * (t0 + t1);

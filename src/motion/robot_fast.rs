@@ -159,9 +159,9 @@ impl RobotBodies {
                 }
                 let (lo, hi) = Self::group_box(group);
                 for s in &scene.analytic {
-                    let gap = s.box_gap(&lo, &hi);
-                    if gap > FAR_GAP {
-                        let bound = gap.min(scene.cap) - scene.clearance;
+                    let gap_squared = s.box_gap_squared(&lo, &hi);
+                    if gap_squared > FAR_GAP * FAR_GAP {
+                        let bound = gap_squared.sqrt().min(scene.cap) - scene.clearance;
                         out.iter_mut().for_each(|o| *o = o.min(bound));
                         continue;
                     }
@@ -223,8 +223,10 @@ impl RobotBodies {
                     }
                 }
                 let (lo, hi) = Self::group_box(group);
+                // The clearance is not negative: comparing squares is comparing gaps.
+                let reach_squared = scene.clearance * scene.clearance;
                 for s in &scene.analytic {
-                    if s.box_gap(&lo, &hi) > scene.clearance {
+                    if s.box_gap_squared(&lo, &hi) > reach_squared {
                         continue;
                     }
                     if group.iter().any(|b| s.signed_distance([b[0], b[1], b[2]]) - b[3] - scene.clearance <= 0.0) {
