@@ -4,6 +4,8 @@
 //! capsules along each joint's `d` and `a` offsets, and parry's capsule–cuboid distance, densely
 //! along every returned edge and between every pair of trajectory samples.
 
+mod dh_support;
+
 use eyrie::kinematics::{ArmInput, ArmSpec, ToolTransform, builtin};
 use eyrie::plan::{PlanError, PlanRequest, PlanResult, execute};
 use eyrie::planning::RunControl;
@@ -55,16 +57,7 @@ fn skeleton(arm: &ArmSpec, q: &[f64]) -> Vec<Vector3<f64>> {
         let z = t.fixed_view::<3, 1>(0, 2).into_owned();
         let o = t.fixed_view::<3, 1>(0, 3).into_owned();
         pts.push(o + z * row.d);
-        let (st, ct) = (qi + row.theta_offset).sin_cos();
-        let (sa, ca) = row.alpha.sin_cos();
-        #[rustfmt::skip]
-        let a = Matrix4::new(
-            ct, -st * ca, st * sa, row.a * ct,
-            st, ct * ca, -ct * sa, row.a * st,
-            0.0, sa, ca, row.d,
-            0.0, 0.0, 0.0, 1.0,
-        );
-        t *= a;
+        t *= dh_support::dh_transform(row, qi);
         pts.push(t.fixed_view::<3, 1>(0, 3).into_owned());
     }
     let tool = arm.tool.expect("tool").position;

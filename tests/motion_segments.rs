@@ -8,9 +8,12 @@
 //! the trajectory. Errors name their segment (an endpoint in collision, a cancel), and a
 //! sequence past its deadline answers `TIMED_OUT`, the composer included.
 
+mod dh_support;
+
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
+use dh_support::fk;
 use eyrie::error_code::ErrorCode;
 use eyrie::kinematics::ArmSpec;
 use eyrie::motion::collision::CollisionModel;
@@ -20,26 +23,7 @@ use eyrie::plan::{
     Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, PlanResult, Segment, SegmentReport, execute,
 };
 use eyrie::planning::RunControl;
-use nalgebra::{Matrix3, Matrix4, UnitQuaternion, Vector3};
-
-/// The tool pose (mm) of joints `q` (rad): product of standard D-H transforms of `arm`'s rows.
-fn fk(arm: &ArmSpec, q: &[f64]) -> (Vector3<f64>, UnitQuaternion<f64>) {
-    let mut t = Matrix4::identity();
-    for (row, &qi) in arm.dh.iter().zip(q) {
-        let (st, ct) = (qi + row.theta_offset).sin_cos();
-        let (sa, ca) = row.alpha.sin_cos();
-        #[rustfmt::skip]
-        let a = Matrix4::new(
-            ct, -st * ca, st * sa, row.a * ct,
-            st, ct * ca, -ct * sa, row.a * st,
-            0.0, sa, ca, row.d,
-            0.0, 0.0, 0.0, 1.0,
-        );
-        t *= a;
-    }
-    let r: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
-    (Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]), UnitQuaternion::from_matrix(&r))
-}
+use nalgebra::{UnitQuaternion, Vector3};
 
 const HOME: [f64; 6] = [0.0, -1.0, 1.2, -0.6, 1.1, 0.0];
 const PICK: [f64; 6] = [0.3, -1.2, 1.4, -0.6, 1.1, 0.4];

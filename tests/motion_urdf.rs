@@ -7,26 +7,14 @@
 mod robot_support;
 
 use eyrie::kinematics::robot_urdf::{UrdfInput, build};
-use eyrie::kinematics::{ArmInput, RobotModel, UrdfArm};
+use eyrie::kinematics::{ArmInput, RobotModel};
 use eyrie::motion::certificate::{MotionBound, Scratch, certify_edge};
 use eyrie::motion::collision::CollisionModel;
 use eyrie::plan::{Endpoint, Mode, PlanRequest, execute};
 use eyrie::planning::RunControl;
 use nalgebra::{Point3, Vector3};
-use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, read, request, scene};
+use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, read, request, scene, spheres_arm};
 use robot_support::{UrdfCheck, yaml};
-
-fn spheres_arm() -> UrdfArm {
-    UrdfArm {
-        urdf: read("ur5_spherized.urdf"),
-        srdf: Some(read("ur5.srdf")),
-        group: Some("manipulator".into()),
-        tip_link: None,
-        meshes: Default::default(),
-        max_acceleration: None,
-        max_jerk: None,
-    }
-}
 
 fn spheres_robot() -> RobotModel {
     let (urdf, srdf) = (read("ur5_spherized.urdf"), read("ur5.srdf"));

@@ -7,27 +7,15 @@
 mod robot_support;
 
 use eyrie::geometry::{Obstacle, Sphere};
-use eyrie::kinematics::{ArmInput, UrdfArm};
+use eyrie::kinematics::ArmInput;
 use eyrie::plan::{Bounds, Endpoint, Mode, Motion, PlanError, PlanRequest, Segment, execute};
 use eyrie::planning::RunControl;
 use nalgebra::{Isometry3, Point3, Vector3};
 use robot_support::UrdfCheck;
-use robot_support::mbm::{JOINTS, disabled_pairs, margin, read};
+use robot_support::mbm::{JOINTS, disabled_pairs, margin, read, spheres_arm};
 
 /// A configuration of the MBM UR5 clear of itself, the tool in front of the base, pointing down.
 const START: [f64; 6] = [0.3, -1.9, 1.9, -1.6, -1.57, 0.2];
-
-fn spheres_arm() -> ArmInput {
-    ArmInput::Urdf(UrdfArm {
-        urdf: read("ur5_spherized.urdf"),
-        srdf: Some(read("ur5.srdf")),
-        group: Some("manipulator".into()),
-        tip_link: None,
-        meshes: Default::default(),
-        max_acceleration: None,
-        max_jerk: None,
-    })
-}
 
 /// The tool (`ee_link`, the SRDF chain's tip) pose (mm) at `q` by the test's own FK.
 fn tool(check: &UrdfCheck, q: &[f64]) -> Isometry3<f64> {
@@ -44,7 +32,7 @@ fn position(p: Vector3<f64>) -> Endpoint {
 }
 
 fn request() -> PlanRequest {
-    PlanRequest { arm: Some(spheres_arm()), self_collision: true, seed: 3, ..PlanRequest::default() }
+    PlanRequest { arm: Some(ArmInput::Urdf(spheres_arm())), self_collision: true, seed: 3, ..PlanRequest::default() }
 }
 
 /// Distance (mm) of `p` from the segment `a`–`b`.

@@ -139,13 +139,7 @@ impl JerkChain {
     pub fn sample(&self, t: Real) -> TrajectoryPoint {
         let idx = self.runs.partition_point(|r| r.t0 + r.duration <= t);
         let Some(run) = self.runs.get(idx) else {
-            let zeros = vec![0.0; self.end.len()];
-            return TrajectoryPoint {
-                time_from_start: t,
-                positions: self.end.clone(),
-                velocities: zeros.clone(),
-                accelerations: zeros,
-            };
+            return TrajectoryPoint::at_rest(t, &self.end);
         };
         let r = run.scale;
         let mut p = run.spline.sample((t - run.t0) * r);

@@ -111,13 +111,7 @@ impl JerkPath {
     pub fn sample(&self, t: Real) -> TrajectoryPoint {
         let idx = self.motions.partition_point(|m| m.t0 + m.duration <= t);
         let Some(m) = self.motions.get(idx) else {
-            let zeros = vec![0.0; self.end.len()];
-            return TrajectoryPoint {
-                time_from_start: t,
-                positions: self.end.clone(),
-                velocities: zeros.clone(),
-                accelerations: zeros,
-            };
+            return TrajectoryPoint::at_rest(t, &self.end);
         };
         let r = m.scale;
         let (s, ds, dds) = m.curve.state((t - m.t0) * r);

@@ -292,13 +292,7 @@ impl TimedPath {
     }
 
     fn at_rest(&self, t: Real) -> TrajectoryPoint {
-        let zeros = vec![0.0; self.end.len()];
-        TrajectoryPoint {
-            time_from_start: t,
-            positions: self.end.clone(),
-            velocities: zeros.clone(),
-            accelerations: zeros,
-        }
+        TrajectoryPoint::at_rest(t, &self.end)
     }
 
     /// Positions (rad), velocities (rad/s) and accelerations (rad/s²) at time `t` (s).

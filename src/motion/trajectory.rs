@@ -18,6 +18,14 @@ pub struct TrajectoryPoint {
     pub accelerations: Vec<Real>,
 }
 
+impl TrajectoryPoint {
+    /// At rest at joints `positions` (rad) at time `t` (s): velocities and accelerations zero.
+    pub fn at_rest(t: Real, positions: &[Real]) -> Self {
+        let zeros = vec![0.0; positions.len()];
+        Self { time_from_start: t, positions: positions.to_vec(), velocities: zeros.clone(), accelerations: zeros }
+    }
+}
+
 /// A time-parameterised joint trajectory, starting and ending at rest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Trajectory {

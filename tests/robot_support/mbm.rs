@@ -11,6 +11,19 @@ use super::{MBM, UrdfCheck, numbers, yaml};
 pub const JOINTS: [&str; 6] =
     ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"];
 
+/// The MBM UR5 as a request's URDF arm: the spheres URDF with its SRDF's `manipulator` group.
+pub fn spheres_arm() -> eyrie::kinematics::UrdfArm {
+    eyrie::kinematics::UrdfArm {
+        urdf: read("ur5_spherized.urdf"),
+        srdf: Some(read("ur5.srdf")),
+        group: Some("manipulator".into()),
+        tip_link: None,
+        meshes: Default::default(),
+        max_acceleration: None,
+        max_jerk: None,
+    }
+}
+
 /// A file of the MBM folder.
 pub fn read(path: &str) -> String {
     std::fs::read_to_string(format!("{MBM}/{path}")).unwrap()
