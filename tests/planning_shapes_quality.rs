@@ -73,12 +73,13 @@ fn check(scenes: &[ShapeScene]) {
     assert!(failed.is_empty(), "{failed:?}");
 }
 
-/// Not met yet, so a measurement rather than an asserting test: on 2026-12-16 (30 seeds each,
-/// the straight-line candidate in) `shapes k=1 seed=311` gave mean 1.00080 / worst 1.01143
-/// (2 seeds in a longer class around the box) and `shapes k=3 seed=302` worst 1.00625 (1 seed);
-/// `shapes k=3 seed=312` has no reference yet (every one of the reference's own candidates
-/// ends cutting a shape) and `shapes k=4 seed=313`'s reference is longer than IGEO's paths
-/// (mean 0.98): the reference misses classes among rotated solids. Every path was clear.
+/// Not met yet, so a measurement rather than an asserting test. With the reference's vias
+/// around each shape and its chords pushed out (2026-12-16, 30 seeds each; Eyrie with
+/// per-solid detours, uncommitted): `shapes k=3 seed=312` has a reference (864.323 mm) and
+/// `shapes k=4 seed=313`'s (888.807 mm) no longer misses IGEO's class, but both are still
+/// 0.05 % longer than most IGEO paths (ratios 0.9995), `shapes k=1 seed=311` 0.011 % (0.99989);
+/// worst ratios 1.0118 (312, 2 seeds), 1.0298 (313, 1 seed), 1.0113 (311, 2 seeds). Every
+/// path was clear.
 #[test]
 #[ignore = "target not met yet among solids (mean up to 1.0064): a measurement, see the doc comment"]
 fn measure_shape_scenes() {
@@ -110,5 +111,43 @@ fn measure_the_straight_line_candidate_among_solids() {
             };
             eprintln!("{} seed {seed}: with {:.5} without {:.5}", scene.name, ratio(true), ratio(false));
         }
+    }
+}
+
+/// The reference on each shape scene, and how long it takes.
+#[test]
+#[ignore = "measurement: the reference among solids"]
+fn measure_the_shape_reference() {
+    let only = std::env::var("SCENE_SEED").ok();
+    for scene in [shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)] {
+        if only.as_ref().is_some_and(|s| !scene.name.ends_with(s.as_str())) {
+            continue;
+        }
+        let t = std::time::Instant::now();
+        let reference = shape_reference_length(&scene);
+        eprintln!("{}: reference {reference:.4} in {:.1} s", scene.name, t.elapsed().as_secs_f64());
+    }
+}
+
+/// [`check`] on the scenes named by `SCENE_SEED` (a seed, e.g. `312`; all five when unset),
+/// printing every seed's ratio.
+#[test]
+#[ignore = "measurement: per-seed ratios among solids"]
+fn measure_shape_scenes_per_seed() {
+    let only = std::env::var("SCENE_SEED").ok();
+    for scene in [shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)] {
+        if only.as_ref().is_some_and(|s| !scene.name.ends_with(s.as_str())) {
+            continue;
+        }
+        let reference = shape_reference_length(&scene);
+        let (r, evaluations) = ratios(&scene, reference, 30);
+        let per_seed: Vec<String> = r.iter().map(|x| format!("{x:.5}")).collect();
+        let mean = r.iter().sum::<f64>() / r.len() as f64;
+        let worst = r.iter().copied().fold(0.0, f64::max);
+        eprintln!(
+            "{}: reference {reference:.3} mean {mean:.5} worst {worst:.5} ({evaluations} refine evals)",
+            scene.name
+        );
+        eprintln!("  {}", per_seed.join(" "));
     }
 }

@@ -170,7 +170,36 @@ fn push_out(p: &mut P, shapes: &[(SharedShape, Iso)], margin: f64) {
     }
 }
 
-/// Relaxes the interior points of `path` (midpoint of the neighbours, then pushed out).
+/// Pushes the interior ends of every chord that cuts a shape out along the contact normal by
+/// the depth (plus 1 µm); true when some chord cut one.
+fn push_chords(path: &mut [P], shapes: &[(SharedShape, Iso)]) -> bool {
+    let identity = Iso::identity();
+    let n = path.len();
+    let mut cut = false;
+    for i in 0..n - 1 {
+        for (shape, iso) in shapes {
+            let seg = Segment::new(v(&path[i]), v(&path[i + 1]));
+            let Some(c) = query::contact(&identity, &seg, iso, shape.as_ref(), 0.0).ok().flatten() else {
+                continue;
+            };
+            if c.dist >= 0.0 {
+                continue;
+            }
+            cut = true;
+            let push = scale(&c.normal2.to_array(), 1e-3 - c.dist);
+            for j in [i, i + 1] {
+                if j > 0 && j < n - 1 {
+                    path[j] = add(&path[j], &push);
+                }
+            }
+        }
+    }
+    cut
+}
+
+/// Relaxes the interior points of `path` (midpoint of the neighbours, then pushed out), every
+/// 10 sweeps pushing cutting chords out ([`push_chords`]), and at the end until none cuts (or
+/// 50 passes run out).
 fn relax(path: &mut [P], shapes: &[(SharedShape, Iso)], sweeps: usize) {
     let n = path.len();
     let mut last = f64::INFINITY;
@@ -182,6 +211,9 @@ fn relax(path: &mut [P], shapes: &[(SharedShape, Iso)], sweeps: usize) {
                 path[i] = p;
             }
         }
+        if sweep % 10 == 9 {
+            push_chords(path, shapes);
+        }
         if sweep % 20 == 19 {
             let l = length(path);
             if last - l < 1e-10 * l {
@@ -190,59 +222,119 @@ fn relax(path: &mut [P], shapes: &[(SharedShape, Iso)], sweeps: usize) {
             last = l;
         }
     }
+    for _ in 0..50 {
+        if !push_chords(path, shapes) {
+            break;
+        }
+    }
 }
 
-/// Most a reference chord may cut into a shape (mm): with vertices on the surfaces, a chord of
-/// ~1.7 mm can cut an edge by a fraction of that, which only makes the reference shorter.
-pub const CHORD_CUT_MM: f64 = 0.5;
+/// Most a reference chord may cut into a shape (mm) after the final push-out of its chords.
+pub const CHORD_CUT_MM: f64 = 0.01;
 
-/// The shortest length (mm) found from the straight line and 56 initial detours (as the
-/// sphere reference): relaxed at 64 segments, those within 1 % of the best continued to 512
-/// and kept when no chord cuts a shape deeper than [`CHORD_CUT_MM`].
-pub fn shape_reference_length(scene: &ShapeScene) -> f64 {
-    let shapes: Vec<(SharedShape, Iso)> = scene.obstacles.iter().map(reference_shape).collect();
+/// Start → each of `via` → goal, 8 segments, its interior pushed out, relaxed up to 64 segments.
+fn coarse_path(s: &P, g: &P, via: &[P], shapes: &[(SharedShape, Iso)]) -> Vec<P> {
+    let mut path = vec![*s];
+    path.extend_from_slice(via);
+    path.push(*g);
+    while path.len() < 9 {
+        path = refine_grid(&path);
+    }
+    for p in path.iter_mut().skip(1).rev().skip(1) {
+        push_out(p, shapes, 1e-6);
+    }
+    relax(&mut path, shapes, 4000);
+    while path.len() < 65 {
+        path = refine_grid(&path);
+        relax(&mut path, shapes, 4000);
+    }
+    path
+}
+
+/// The initial via sequences of [`shape_reference_length`].
+fn initial_vias(scene: &ShapeScene, shapes: &[(SharedShape, Iso)]) -> Vec<Vec<P>> {
     let (s, g) = (scene.start, scene.goal);
+    let tau = std::f64::consts::TAU;
     let mut vias: Vec<Vec<P>> = vec![vec![]];
+    // Around the line, as the sphere reference.
     for j in 0..8 {
-        let phi = j as f64 * std::f64::consts::TAU / 8.0;
+        let phi = j as f64 * tau / 8.0;
         for t in [0.25, 0.5, 0.75] {
             for r in [150.0, 300.0] {
                 vias.push(vec![around_line(&s, &g, t, r, phi)]);
             }
         }
-        vias.push(vec![
-            around_line(&s, &g, 0.33, 200.0, phi),
-            around_line(&s, &g, 0.67, 200.0, phi + std::f64::consts::PI),
-        ]);
+        vias.push(vec![around_line(&s, &g, 0.33, 200.0, phi), around_line(&s, &g, 0.67, 200.0, phi + tau / 2.0)]);
     }
-    let coarse: Vec<Vec<P>> = vias
+    // Around each shape by its own bounding sphere, on 8 sides at two distances, in the plane
+    // across the line; and each two shapes next along the line, on different ones of 4 sides.
+    let d = sub(&g, &s);
+    let u = scale(&d, 1.0 / norm(&d));
+    let (a, b) = super::frame(&u);
+    let side = |c: &P, r: f64, phi: f64| add(c, &add(&scale(&a, r * phi.cos()), &scale(&b, r * phi.sin())));
+    let spheres: Vec<(P, f64)> = shapes
         .iter()
-        .map(|via| {
-            let mut knots = vec![s];
-            knots.extend_from_slice(via);
-            knots.push(g);
-            let mut path = knots;
-            while path.len() < 9 {
-                path = refine_grid(&path);
-            }
-            for p in path.iter_mut().skip(1).rev().skip(1) {
-                push_out(p, &shapes, 1e-6);
-            }
-            relax(&mut path, &shapes, 4000);
-            while path.len() < 65 {
-                path = refine_grid(&path);
-                relax(&mut path, &shapes, 4000);
-            }
-            path
+        .map(|(shape, iso)| {
+            let bs = shape.compute_bounding_sphere(iso);
+            (bs.center().to_array(), bs.radius())
         })
         .collect();
-    // The shortest coarse path that is nearly clear sets the bar (a shorter one cutting through
-    // a shape would leave no candidate within it).
-    let nearly_clear = |p: &Vec<P>| shape_clearance(p, &shapes) >= -1.0;
-    let best = coarse.iter().filter(|p| nearly_clear(p)).map(|p| length(p)).fold(f64::INFINITY, f64::min);
-    coarse
-        .into_iter()
-        .filter(|p| length(p) <= 1.01 * best)
+    // Along the line, so that vias come in the order a path meets them.
+    let mut order: Vec<usize> = (0..spheres.len()).collect();
+    order.sort_by(|&i, &j| super::dot(&sub(&spheres[i].0, &s), &u).total_cmp(&super::dot(&sub(&spheres[j].0, &s), &u)));
+    for &i in &order {
+        let (c, r) = spheres[i];
+        for j in 0..8 {
+            for f in [0.8, 1.3] {
+                vias.push(vec![side(&c, f * r, j as f64 * tau / 8.0)]);
+            }
+        }
+    }
+    for w in order.windows(2) {
+        let ((ci, ri), (cj, rj)) = (spheres[w[0]], spheres[w[1]]);
+        for p in 0..4 {
+            for q in 0..4 {
+                if p != q {
+                    let (pi, pj) = (p as f64 * tau / 4.0, q as f64 * tau / 4.0);
+                    vias.push(vec![side(&ci, 1.05 * ri, pi), side(&cj, 1.05 * rj, pj)]);
+                }
+            }
+        }
+    }
+    vias
+}
+
+/// The shortest clear length (mm) found by rubber bands among the shapes: from the straight
+/// line, the sphere reference's 56 detours around the line, vias around each shape's bounding
+/// sphere on 8 sides at 0.8 and 1.3 of its radius and via pairs past each two shapes next along
+/// the line on different ones of 4 sides; relaxed at 64 segments (chords cutting a shape pushed out), those
+/// within 1 % of the best coarse length (clear or not) or of the best nearly clear one continued
+/// to 512 segments, and the shortest kept whose chords cut no shape deeper than
+/// [`CHORD_CUT_MM`].
+pub fn shape_reference_length(scene: &ShapeScene) -> f64 {
+    let shapes: Vec<(SharedShape, Iso)> = scene.obstacles.iter().map(reference_shape).collect();
+    let (s, g) = (scene.start, scene.goal);
+    let coarse: Vec<(f64, f64, Vec<P>)> = initial_vias(scene, &shapes)
+        .iter()
+        .map(|via| {
+            let path = coarse_path(&s, &g, via, &shapes);
+            (length(&path), shape_clearance(&path, &shapes), path)
+        })
+        .collect();
+    let best = coarse.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
+    let best_clear = coarse.iter().filter(|c| c.1 >= -1.0).map(|c| c.0).fold(f64::INFINITY, f64::min);
+    let mut kept: Vec<Vec<P>> = Vec::new();
+    for (l, _, path) in coarse {
+        if l > 1.01 * best && l > 1.01 * best_clear {
+            continue;
+        }
+        // Only one of each class (the relaxed bands of one class coincide).
+        let same = |k: &Vec<P>| k.iter().zip(&path).all(|(a, b)| norm(&sub(a, b)) < 2.0);
+        if !kept.iter().any(same) {
+            kept.push(path);
+        }
+    }
+    kept.into_iter()
         .filter_map(|mut path| {
             while path.len() < 513 {
                 path = refine_grid(&path);
