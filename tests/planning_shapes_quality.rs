@@ -73,15 +73,13 @@ fn check(scenes: &[ShapeScene]) {
     assert!(failed.is_empty(), "{failed:?}");
 }
 
-/// Not met yet, so a measurement rather than an asserting test. With the reference's vias
-/// around each shape and its chords pushed out (2026-12-16, 30 seeds each; Eyrie with
-/// per-solid detours, uncommitted): `shapes k=3 seed=312` has a reference (864.323 mm) and
-/// `shapes k=4 seed=313`'s (888.807 mm) no longer misses IGEO's class, but both are still
-/// 0.05 % longer than most IGEO paths (ratios 0.9995), `shapes k=1 seed=311` 0.011 % (0.99989);
-/// worst ratios 1.0118 (312, 2 seeds), 1.0298 (313, 1 seed), 1.0113 (311, 2 seeds). Every
-/// path was clear.
+/// Not met yet, so a measurement rather than an asserting test. The reference (vias around
+/// each shape, chords pushed out, shortcut) on 2026-12-16: 301 846.152 mm, 311 834.019, 312
+/// 863.981 (had none), 313 888.543 (was ~2 % long); against it most IGEO paths are at 0.9999-1
+/// (312 0.99988, 313 0.99982, 311 0.99995), but the worst seeds are long: 312 1.0118 (2 of 30
+/// seeds), 313 1.0298 (1), 311 1.0113 (2), 302 1.00625 (1). Every path was clear.
 #[test]
-#[ignore = "target not met yet among solids (mean up to 1.0064): a measurement, see the doc comment"]
+#[ignore = "target not met yet among solids (worst up to 1.03): a measurement, see the doc comment"]
 fn measure_shape_scenes() {
     check(&[shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)]);
 }

@@ -251,6 +251,20 @@ fn coarse_path(s: &P, g: &P, via: &[P], shapes: &[(SharedShape, Iso)]) -> Vec<P>
     path
 }
 
+/// Greedy shortcutting of a relaxed band: from each kept point to the farthest later one whose
+/// chord to it is clear of every shape (never longer, by the triangle inequality).
+fn shortcut(path: &[P], shapes: &[(SharedShape, Iso)]) -> Vec<P> {
+    let mut out = vec![path[0]];
+    let mut i = 0;
+    while i + 1 < path.len() {
+        let j =
+            (i + 2..path.len()).rev().find(|&j| shape_clearance(&[path[i], path[j]], shapes) > 0.0).unwrap_or(i + 1);
+        out.push(path[j]);
+        i = j;
+    }
+    out
+}
+
 /// The initial via sequences of [`shape_reference_length`].
 fn initial_vias(scene: &ShapeScene, shapes: &[(SharedShape, Iso)]) -> Vec<Vec<P>> {
     let (s, g) = (scene.start, scene.goal);
@@ -309,8 +323,8 @@ fn initial_vias(scene: &ShapeScene, shapes: &[(SharedShape, Iso)]) -> Vec<Vec<P>
 /// sphere on 8 sides at 0.8 and 1.3 of its radius and via pairs past each two shapes next along
 /// the line on different ones of 4 sides; relaxed at 64 segments (chords cutting a shape pushed out), those
 /// within 1 % of the best coarse length (clear or not) or of the best nearly clear one continued
-/// to 512 segments, and the shortest kept whose chords cut no shape deeper than
-/// [`CHORD_CUT_MM`].
+/// to 512 segments (3,000 sweeps a level), shortcut by clear chords, and the shortest kept whose
+/// chords cut no shape deeper than [`CHORD_CUT_MM`]. 1-3 min a scene under load.
 pub fn shape_reference_length(scene: &ShapeScene) -> f64 {
     let shapes: Vec<(SharedShape, Iso)> = scene.obstacles.iter().map(reference_shape).collect();
     let (s, g) = (scene.start, scene.goal);
@@ -338,8 +352,9 @@ pub fn shape_reference_length(scene: &ShapeScene) -> f64 {
         .filter_map(|mut path| {
             while path.len() < 513 {
                 path = refine_grid(&path);
-                relax(&mut path, &shapes, 600);
+                relax(&mut path, &shapes, 3000);
             }
+            let path = shortcut(&path, &shapes);
             (shape_clearance(&path, &shapes) >= -CHORD_CUT_MM).then(|| length(&path))
         })
         .fold(f64::INFINITY, f64::min)
