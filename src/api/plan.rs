@@ -22,10 +22,9 @@ use super::json::{ApiJson, from_value};
 use super::metrics::Metrics;
 use crate::jobs::ErrorDetail;
 use crate::limits::{MAX_BATCH, MAX_BATCH_TRAJECTORY_POINTS};
-use crate::plan::execute::execute;
+use crate::plan::execute::execute_spec;
 use crate::plan::size::{is_too_many_samples, min_answer_samples};
-use crate::plan::validate::validate;
-use crate::plan::{PlanError, PlanRequest, PlanResult};
+use crate::plan::{PlanError, PlanRequest, PlanResult, PlanSpec};
 use crate::planning::RunControl;
 
 /// How long past its deadline a plan's answer is awaited before the handler gives up with
@@ -57,25 +56,22 @@ impl Drop for HangUpWatch {
     }
 }
 
-/// Runs `execute` on the calling worker thread and records its duration.
+/// Runs `execute_spec` on the calling worker thread and records its duration.
 pub fn timed_execute(
     metrics: &Metrics,
-    request: &PlanRequest,
+    spec: &PlanSpec,
     control: &mut RunControl<'_>,
 ) -> Result<PlanResult, PlanError> {
     let started = Instant::now();
-    let outcome = execute(request, control);
+    let outcome = execute_spec(spec, control);
     metrics.observe_plan_seconds(started.elapsed().as_secs_f64());
     outcome
 }
 
-/// Plans `request` on the pool within `deadline_ms` from now. The outer error is the
-/// service's (overloaded, worker panicked, deadline passed); the inner one the planner's.
-pub async fn plan_on_pool(
-    state: &AppState,
-    mut request: PlanRequest,
-    deadline_ms: u64,
-) -> Result<PlanResult, ApiError> {
+/// Plans `spec` (validated once, by the handler) on the pool within `deadline_ms` from now.
+/// The outer error is the service's (overloaded, worker panicked, deadline passed); the inner
+/// one the planner's.
+pub async fn plan_on_pool(state: &AppState, mut spec: PlanSpec, deadline_ms: u64) -> Result<PlanResult, ApiError> {
     let deadline = Instant::now() + Duration::from_millis(deadline_ms);
     let cancel = Arc::new(AtomicBool::new(false));
     let _cancel_on_drop = CancelOnDrop(cancel.clone());
@@ -88,9 +84,9 @@ pub async fn plan_on_pool(
         if left.is_zero() {
             return Err(PlanError::TimedOut { deadline_ms });
         }
-        request.deadline_ms = Some(u64::try_from(left.as_millis()).unwrap_or(u64::MAX).max(1));
+        spec.set_deadline_ms(u64::try_from(left.as_millis()).unwrap_or(u64::MAX).max(1));
         let mut control = RunControl::new(Some(&flag), None);
-        timed_execute(&metrics, &request, &mut control).map_err(|e| e.with_deadline_ms(deadline_ms))
+        timed_execute(&metrics, &spec, &mut control).map_err(|e| e.with_deadline_ms(deadline_ms))
     });
     let answer = answer.inspect_err(|_| watch.answered = true)?;
     let outcome = tokio::select! {
@@ -118,9 +114,10 @@ pub async fn plan(
 ) -> Result<Json<PlanResult>, ApiError> {
     request.arm = state.arms.resolve(request.arm.take());
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
-    // Validate before queueing: a request that can never succeed is never told to retry.
-    validate(&request).inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
-    plan_on_pool(&state, request, deadline_ms).await.map(Json)
+    // Validate before queueing (once: the worker plans the spec): a request that can never
+    // succeed is never told to retry.
+    let spec = PlanSpec::new(request).inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
+    plan_on_pool(&state, spec, deadline_ms).await.map(Json)
 }
 
 /// Many plan requests at once.
@@ -173,7 +170,7 @@ fn count_size_refusal(state: &AppState, route: &str, e: &PlanError) {
 /// One batch item parsed and validated: the request, its deadline and the fewest trajectory
 /// samples its answer has.
 struct Prepared {
-    request: PlanRequest,
+    spec: PlanSpec,
     deadline_ms: u64,
     min_samples: f64,
 }
@@ -185,12 +182,12 @@ fn prepare_item(state: &AppState, index: usize, value: serde_json::Value) -> Res
         e.detail.field = Some(format!("requests[{index}].deadline_ms"));
         e
     })?;
-    let valid = validate(&request).map_err(|e| {
+    let spec = PlanSpec::new(request).map_err(|e| {
         count_size_refusal(state, "/v1/plan/batch", &e);
         prefixed(ApiError::from(e), index)
     })?;
-    let min_samples = min_answer_samples(&request, &valid);
-    Ok(Prepared { request, deadline_ms, min_samples })
+    let min_samples = min_answer_samples(spec.request(), spec.resolved());
+    Ok(Prepared { spec, deadline_ms, min_samples })
 }
 
 /// Refuses a batch whose items' answers together need more than
@@ -274,7 +271,7 @@ pub async fn batch(
         let state = &state;
         async move {
             let item = item?;
-            plan_on_pool(state, item.request, item.deadline_ms).await.map_err(|e| prefixed(e, i))
+            plan_on_pool(state, item.spec, item.deadline_ms).await.map_err(|e| prefixed(e, i))
         }
     });
     let mut results = futures_util::future::join_all(items).await;

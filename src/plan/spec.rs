@@ -27,6 +27,12 @@ impl PlanSpec {
         &self.request
     }
 
+    /// Sets the request's deadline (ms, counted from when the spec is planned); validation
+    /// does not depend on it.
+    pub fn set_deadline_ms(&mut self, ms: u64) {
+        self.request.deadline_ms = Some(ms);
+    }
+
     /// What validation resolved: mode, arm, endpoints and their tool points, spheres, bounds.
     pub fn resolved(&self) -> &Validated {
         &self.resolved
