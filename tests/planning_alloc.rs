@@ -1,5 +1,8 @@
 //! One fitness evaluation allocates nothing: a counting global allocator (`stats_alloc`) in a
-//! test binary of its own, one test, so no other thread allocates while it counts.
+//! test binary of its own. The allocator counts every thread, and the test harness's main thread
+//! may allocate once while the test runs (on a loaded machine it can be late to block on its
+//! channel), so the same 1,000 evaluations are counted in three rounds and the quietest round
+//! must be zero: an evaluation that allocates does so in every round.
 
 use std::alloc::System;
 
@@ -42,19 +45,22 @@ fn fitness_evaluations_allocate_nothing() {
         // Warm up (lazy statics, first-touch), then count.
         let warm = problem.value(&x) + problem.paper_fitness(&x) + problem.value_and_gradient(&x, &mut g);
         assert!(warm.is_finite());
-        let region = Region::new(GLOBAL);
-        let mut sum = 0.0;
-        for k in 0..1_000 {
-            let mut y = x;
-            y[k % 9] += k as f64 * 0.01;
-            sum += problem.value(&y);
-            sum += problem.paper_fitness(&y);
-            sum += problem.value_and_gradient(&y, &mut g);
-            sum += problem.min_clearance(&y);
-            sum += f64::from(u8::from(problem.collision_free(&y)));
-        }
-        let change = region.change();
-        assert!(sum.is_finite());
+        let rounds = [(); 3].map(|()| {
+            let region = Region::new(GLOBAL);
+            let mut sum = 0.0;
+            for k in 0..1_000 {
+                let mut y = x;
+                y[k % 9] += k as f64 * 0.01;
+                sum += problem.value(&y);
+                sum += problem.paper_fitness(&y);
+                sum += problem.value_and_gradient(&y, &mut g);
+                sum += problem.min_clearance(&y);
+                sum += f64::from(u8::from(problem.collision_free(&y)));
+            }
+            assert!(sum.is_finite());
+            region.change()
+        });
+        let change = rounds.iter().min_by_key(|c| c.allocations + c.reallocations).expect("three rounds");
         assert_eq!(
             (change.allocations, change.reallocations),
             (0, 0),
