@@ -4,9 +4,12 @@
 //! 1. Start and goal are checked for collision (link capsule and obstacle named) and for
 //!    self-collision.
 //! 2. The straight joint motion is tried first; when it is certified free it is the answer.
-//! 3. RRT-Connect ([`rrt_connect`]) finds a feasible joint path, seeded from the request's seed,
-//!    bounded by the deadline, [`MAX_NODES`] and the cancel flag.
-//! 4. Shortcutting ([`shorten`]): greedy, random, greedy again.
+//! 3. RRT-Connect ([`rrt_connect_lazy`]) finds a joint path free at discrete samples, seeded
+//!    from the request's seed, bounded by the deadline, [`MAX_NODES`] and the cancel flag.
+//! 4. Shortcutting ([`shorten`]): greedy, random, greedy again, shortcuts taken on the same
+//!    discrete check; then only the edges that survive are certified. When one fails, the
+//!    certified pipeline runs from the same seeds: the RRT path certified (or the certified
+//!    search, [`certify_or_rerun`]) and shortcuts certified one by one.
 //! 5. The chosen optimiser (IGEO by default) polishes the joint-space length: its decision
 //!    vector is the shortcut path's interior vertices (subdivided up to `waypoints`), each in a
 //!    box of ±[`POLISH_HALF_WIDTH`] rad, with one eagle on the path itself (at most
@@ -16,7 +19,8 @@
 //!    improved by less than [`STALL_IMPROVEMENT`] over [`STALL_ITERATIONS`] iterations. A path
 //!    already within [`STALL_IMPROVEMENT`] of the straight joint motion (no path is shorter)
 //!    is not polished.
-//! 6. With `refine`, a last greedy shortcut; the answer is certified once more.
+//! 6. With `refine`, a last greedy shortcut (discrete, then certified once; edge by edge when
+//!    that fails); the answer's clearance is its certificate's.
 
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -30,8 +34,10 @@ use super::certificate::{MotionBound, certify_path};
 use super::collision::{CollisionModel, Contact};
 use super::error::MotionError;
 use super::precheck::path_blocked_at_a_sample;
-use super::rrt_connect::{MAX_NODES, RrtOutcome, RrtSettings, STEP_RAD, rrt_connect};
-use super::shorten::{ShortenStats, greedy_shortcut, joint_length, shorten};
+use super::rrt_connect::{
+    MAX_NODES, RrtOutcome, RrtProblem, RrtSettings, STEP_RAD, certify_or_rerun, rrt_connect_lazy,
+};
+use super::shorten::{EdgeTest, ShortenStats, greedy_shortcut, joint_length, shorten};
 use crate::kinematics::ArmSpec;
 use crate::limits::MAX_EVALUATIONS;
 use crate::math::Real;
@@ -169,7 +175,22 @@ pub fn plan_arm(
     let rrt_settings = RrtSettings { step: STEP_RAD, max_nodes: MAX_NODES, seed: settings.seed, deadline };
     let cancel = control.cancel_flag();
     let cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-    let (outcome, rrt) = rrt_connect(model, &bound, &arm.joint_limits, start, goal, &rrt_settings, &cancelled);
+    let problem = RrtProblem { model, bound: &bound, limits: &arm.joint_limits, start, goal };
+    let (lazy, lazy_stats) = rrt_connect_lazy(&problem, &rrt_settings, &cancelled);
+    let shorten_rng = || StdRng::seed_from_u64(settings.seed ^ SHORTEN_SALT);
+    // Lazily: the pre-checked path is shortcut on the pre-check too, and only the edges that
+    // survive are certified. When one fails, the certified pipeline runs from the same seeds.
+    let lazy_short = match &lazy {
+        RrtOutcome::Found(path) => {
+            let (short, stats) = shorten(model, &bound, EdgeTest::Discrete, path, &mut shorten_rng(), deadline);
+            certify_path(model, &bound, &short).ok().map(|clearance| (short, stats, clearance))
+        }
+        _ => None,
+    };
+    let (outcome, rrt) = match lazy_short {
+        Some(_) => (lazy, lazy_stats),
+        None => certify_or_rerun(&problem, &rrt_settings, &cancelled, lazy, lazy_stats),
+    };
     let rrt_details = json!({
         "nodes": rrt.nodes,
         "samples": rrt.samples,
@@ -202,14 +223,18 @@ pub fn plan_arm(
         }
     };
     let rrt_length = joint_length(&found);
-    let mut rng = StdRng::seed_from_u64(settings.seed ^ SHORTEN_SALT);
-    let (short, shortened) = shorten(model, &bound, &found, &mut rng, deadline);
-    let polished = polish(arm, model, &bound, &short, settings, control)?;
+    let lazily = lazy_short.is_some();
+    let (short, shortened, short_clearance) = match lazy_short {
+        Some((short, stats, clearance)) => (short, stats, Some(clearance)),
+        None => {
+            let (short, stats) = shorten(model, &bound, EdgeTest::Certified, &found, &mut shorten_rng(), deadline);
+            (short, stats, None)
+        }
+    };
+    let polished = polish(arm, model, &bound, (&short, short_clearance), settings, control)?;
     let mut last = ShortenStats::default();
     let (joints, measured) = if settings.refine {
-        let joints = greedy_shortcut(model, &bound, &polished.joints, &mut last);
-        // No shortcut taken: the same path, whose certificate the polish has just computed.
-        (joints, polished.min_clearance.filter(|_| last.accepted == 0))
+        refine(model, &bound, polished.joints, polished.min_clearance, &mut last)
     } else {
         (polished.joints, polished.min_clearance)
     };
@@ -229,6 +254,7 @@ pub fn plan_arm(
             "edges_checked": shortened.edges_checked,
             "accepted": shortened.accepted,
             "length_rad": shortened.length_after,
+            "edge_test": if lazily { "discrete, survivors certified" } else { "certified" },
             "ms": shortened.ms,
         },
         "polish": polished.details,
@@ -293,15 +319,16 @@ fn polish(
     arm: &ArmSpec,
     model: &CollisionModel,
     bound: &MotionBound,
-    path: &[Vec<Real>],
+    (path, path_clearance): (&[Vec<Real>], Option<Real>),
     settings: &ArmSettings,
     control: &mut RunControl<'_>,
 ) -> Result<Polished, MotionError> {
     let began = Instant::now();
     let before = joint_length(path);
     // A path returned unchanged: its certificate gives the answer its clearance.
+    let certified_path = || path_clearance.or_else(|| certify_path(model, bound, path).ok());
     let unchanged = |why: &str, evaluations: u64, curve: Vec<Real>, probe: Option<&ArmObjective<'_>>| {
-        let check = certify_path(model, bound, path).ok();
+        let check = certified_path();
         Polished {
             joints: path.to_vec(),
             min_clearance: check,
@@ -382,7 +409,7 @@ fn polish(
     });
     let (joints, min_clearance) = match accepted {
         Some((p, c)) => (p, Some(c)),
-        None => (path.to_vec(), None),
+        None => (path.to_vec(), path_clearance),
     };
     Ok(Polished {
         joints,
@@ -435,5 +462,30 @@ fn run_with_stall_stop(
 /// Greedy shortcutting: from each kept waypoint, jump to the farthest later one reachable by a
 /// certified free straight motion. The result is certified edge by edge.
 pub fn shortcut(model: &CollisionModel, bound: &MotionBound, path: &[Vec<Real>]) -> Vec<Vec<Real>> {
-    greedy_shortcut(model, bound, path, &mut ShortenStats::default())
+    greedy_shortcut(model, bound, EdgeTest::Certified, path, &mut ShortenStats::default())
+}
+
+/// The last greedy shortcut of the certified `path` (whose clearance is `clearance`, mm, when
+/// known): taken on the pre-check and certified once; when that fails, taken again edge by edge
+/// certified. Returns the path and its clearance when measured here (or still known).
+fn refine(
+    model: &CollisionModel,
+    bound: &MotionBound,
+    path: Vec<Vec<Real>>,
+    clearance: Option<Real>,
+    stats: &mut ShortenStats,
+) -> (Vec<Vec<Real>>, Option<Real>) {
+    let mut lazy = ShortenStats::default();
+    let shortcut = greedy_shortcut(model, bound, EdgeTest::Discrete, &path, &mut lazy);
+    if lazy.accepted == 0 {
+        *stats = lazy;
+        return (path, clearance);
+    }
+    if let Ok(c) = certify_path(model, bound, &shortcut) {
+        *stats = lazy;
+        return (shortcut, Some(c));
+    }
+    let shortcut = greedy_shortcut(model, bound, EdgeTest::Certified, &path, stats);
+    stats.edges_checked += lazy.edges_checked;
+    if stats.accepted == 0 { (path, clearance) } else { (shortcut, None) }
 }

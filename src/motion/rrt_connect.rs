@@ -179,13 +179,27 @@ impl Grower<'_> {
     }
 }
 
+/// One planning problem for RRT-Connect: the model, its motion bound, the joint limits, and
+/// start and goal (rad).
+#[derive(Clone, Copy)]
+pub struct RrtProblem<'a> {
+    /// The collision model.
+    pub model: &'a CollisionModel,
+    /// Its motion bound.
+    pub bound: &'a MotionBound,
+    /// Joint limits (rad).
+    pub limits: &'a [JointLimit],
+    /// Start configuration (rad).
+    pub start: &'a [Real],
+    /// Goal configuration (rad).
+    pub goal: &'a [Real],
+}
+
 /// Plans a certified joint path from `start` to `goal` (rad) within `limits`; `cancelled` is
 /// polled once per extension.
 ///
-/// Lazily first: the trees accept edges on the discrete pre-check alone and only the found
-/// path's edges are certified. When one fails (or the lazy search stops at the node cap), the
-/// search runs again from the same seed with every edge certified as it is added, so the
-/// returned path is always certified and the same request gives the same path.
+/// Lazily first ([`rrt_connect_lazy`]), then [`certify_or_rerun`]: the returned path is always
+/// certified and the same request gives the same path.
 pub fn rrt_connect(
     model: &CollisionModel,
     bound: &MotionBound,
@@ -195,39 +209,67 @@ pub fn rrt_connect(
     settings: &RrtSettings,
     cancelled: &dyn Fn() -> bool,
 ) -> (RrtOutcome, RrtStats) {
+    let problem = RrtProblem { model, bound, limits, start, goal };
     let began = Instant::now();
-    let (lazy, mut stats) = search(model, bound, limits, (start, goal), settings, cancelled, true);
+    let (lazy, stats) = rrt_connect_lazy(&problem, settings, cancelled);
+    let (outcome, mut stats) = certify_or_rerun(&problem, settings, cancelled, lazy, stats);
+    stats.ms = began.elapsed().as_secs_f64() * 1e3;
+    (outcome, stats)
+}
+
+/// The lazy search alone: the trees accept edges on the discrete pre-check, so a path found is
+/// free at those samples but not yet certified. `ms` is its own time.
+pub fn rrt_connect_lazy(
+    problem: &RrtProblem<'_>,
+    settings: &RrtSettings,
+    cancelled: &dyn Fn() -> bool,
+) -> (RrtOutcome, RrtStats) {
+    let began = Instant::now();
+    let (outcome, mut stats) = search(problem, settings, cancelled, true);
+    stats.ms = began.elapsed().as_secs_f64() * 1e3;
+    (outcome, stats)
+}
+
+/// The lazy search's `lazy` outcome (with its `stats`) made certified: its path when every edge
+/// passes the certificate; otherwise (or after the node cap) the search runs again from the
+/// same seed with every edge certified as it is added. `ms` adds the time spent here.
+pub fn certify_or_rerun(
+    problem: &RrtProblem<'_>,
+    settings: &RrtSettings,
+    cancelled: &dyn Fn() -> bool,
+    lazy: RrtOutcome,
+    mut stats: RrtStats,
+) -> (RrtOutcome, RrtStats) {
+    let began = Instant::now();
     let certified = match &lazy {
-        RrtOutcome::Found(path) => certify_path(model, bound, path).is_ok(),
+        RrtOutcome::Found(path) => certify_path(problem.model, problem.bound, path).is_ok(),
         RrtOutcome::Cancelled | RrtOutcome::Deadline => true,
         RrtOutcome::NodeCap => false,
     };
-    let (outcome, mut stats) = if certified {
-        (lazy, stats)
+    let outcome = if certified {
+        lazy
     } else {
-        let (outcome, again) = search(model, bound, limits, (start, goal), settings, cancelled, false);
+        let (outcome, again) = search(problem, settings, cancelled, false);
         stats.samples += again.samples;
         stats.configs_checked += again.configs_checked;
         stats.edges_checked += again.edges_checked;
         stats.certificate_samples += again.certificate_samples;
         stats.nodes = again.nodes;
         stats.certified_rerun = true;
-        (outcome, stats)
+        outcome
     };
-    stats.ms = began.elapsed().as_secs_f64() * 1e3;
+    stats.ms += began.elapsed().as_secs_f64() * 1e3;
     (outcome, stats)
 }
 
 /// One RRT-Connect search; `lazy` as in [`Grower`].
 fn search(
-    model: &CollisionModel,
-    bound: &MotionBound,
-    limits: &[JointLimit],
-    (start, goal): (&[Real], &[Real]),
+    problem: &RrtProblem<'_>,
     settings: &RrtSettings,
     cancelled: &dyn Fn() -> bool,
     lazy: bool,
 ) -> (RrtOutcome, RrtStats) {
+    let RrtProblem { model, bound, limits, start, goal } = *problem;
     let (lo, hi): (Vec<Real>, Vec<Real>) = limits
         .iter()
         .zip(start.iter().zip(goal))

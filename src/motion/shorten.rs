@@ -1,7 +1,9 @@
-//! Shortening a certified joint path: random shortcuts between points anywhere on the path,
-//! then greedy vertex-to-vertex shortcuts. Every new edge is certified by
+//! Shortening a joint path: random shortcuts between points anywhere on the path, then greedy
+//! vertex-to-vertex shortcuts. With [`EdgeTest::Certified`] every new edge is certified by
 //! [`super::certificate::certify_edge`] (after the discrete pre-check of [`super::precheck`]);
-//! the pieces kept are sub-motions of certified edges, so the result stays certified.
+//! the pieces kept are sub-motions of certified edges, so a certified path stays certified.
+//! With [`EdgeTest::Discrete`] a new edge is taken on the pre-check alone, and the caller
+//! certifies the result (the few edges that survive) once at the end.
 
 use std::time::Instant;
 
@@ -10,13 +12,39 @@ use rand::rngs::StdRng;
 
 use super::certificate::MotionBound;
 use super::collision::CollisionModel;
-use super::precheck::{PrecheckScratch, edge_is_free};
+use super::precheck::{PrecheckScratch, blocked_at_a_sample, edge_is_free};
 use crate::math::Real;
 
 /// Random shortcut attempts per run.
 pub const RANDOM_ATTEMPTS: usize = 24;
 /// A shortcut is kept only when it saves more than this (rad).
 const MIN_SAVING: Real = 1e-9;
+
+/// How a shortcut's straight motion is accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeTest {
+    /// Certified free (the continuous certificate, after the pre-check).
+    Certified,
+    /// No collision at the pre-check's discrete samples; the result still needs certifying.
+    Discrete,
+}
+
+impl EdgeTest {
+    /// True when the straight motion `qa → qb` (rad) passes this test.
+    fn passes(
+        self,
+        model: &CollisionModel,
+        bound: &MotionBound,
+        qa: &[Real],
+        qb: &[Real],
+        scratch: &mut PrecheckScratch,
+    ) -> bool {
+        match self {
+            EdgeTest::Certified => edge_is_free(model, bound, qa, qb, scratch),
+            EdgeTest::Discrete => !blocked_at_a_sample(model, bound, qa, qb, scratch),
+        }
+    }
+}
 
 /// What shortening did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -52,22 +80,22 @@ fn point_at(path: &[Vec<Real>], cumulative: &[Real], s: Real) -> (usize, Vec<Rea
     (e, path[e].iter().zip(&path[e + 1]).map(|(a, b)| a + t * (b - a)).collect())
 }
 
-/// Random shortcutting: `attempts` times, two arc-length positions on different edges are
+/// Random shortcutting: [`RANDOM_ATTEMPTS`] times, two arc-length positions on different edges are
 /// drawn from `rng`; the straight motion between them replaces the stretch in between when it
-/// is certified free and shorter. Stops early at `deadline`.
+/// passes `test` and is shorter. Stops early at `deadline`.
 pub fn random_shortcut(
     model: &CollisionModel,
     bound: &MotionBound,
+    test: EdgeTest,
     path: &[Vec<Real>],
     rng: &mut StdRng,
-    attempts: usize,
     deadline: Option<Instant>,
     stats: &mut ShortenStats,
 ) -> Vec<Vec<Real>> {
     let mut path = path.to_vec();
     let mut scratch = PrecheckScratch::default();
     let mut cumulative = Vec::new();
-    for _ in 0..attempts {
+    for _ in 0..RANDOM_ATTEMPTS {
         if path.len() < 3 || deadline.is_some_and(|d| Instant::now() >= d) {
             break;
         }
@@ -87,7 +115,7 @@ pub fn random_shortcut(
             continue;
         }
         stats.edges_checked += 1;
-        if !edge_is_free(model, bound, &q1, &q2, &mut scratch) {
+        if !test.passes(model, bound, &q1, &q2, &mut scratch) {
             continue;
         }
         stats.accepted += 1;
@@ -108,10 +136,11 @@ pub fn random_shortcut(
 }
 
 /// Greedy shortcutting: from each kept vertex, jump to the farthest later vertex reachable by a
-/// certified free straight motion.
+/// straight motion that passes `test`.
 pub fn greedy_shortcut(
     model: &CollisionModel,
     bound: &MotionBound,
+    test: EdgeTest,
     path: &[Vec<Real>],
     stats: &mut ShortenStats,
 ) -> Vec<Vec<Real>> {
@@ -122,7 +151,7 @@ pub fn greedy_shortcut(
         let mut next = i + 1;
         for j in (i + 2..path.len()).rev() {
             stats.edges_checked += 1;
-            if edge_is_free(model, bound, &path[i], &path[j], &mut scratch) {
+            if test.passes(model, bound, &path[i], &path[j], &mut scratch) {
                 stats.accepted += 1;
                 next = j;
                 break;
@@ -134,19 +163,21 @@ pub fn greedy_shortcut(
     out
 }
 
-/// Random then greedy shortcutting of the certified `path`, drawing from `rng`.
+/// Greedy, random, then greedy shortcutting of `path`, drawing from `rng`, new edges taken by
+/// `test`.
 pub fn shorten(
     model: &CollisionModel,
     bound: &MotionBound,
+    test: EdgeTest,
     path: &[Vec<Real>],
     rng: &mut StdRng,
     deadline: Option<Instant>,
 ) -> (Vec<Vec<Real>>, ShortenStats) {
     let began = Instant::now();
     let mut stats = ShortenStats { length_before: joint_length(path), ..ShortenStats::default() };
-    let greedy = greedy_shortcut(model, bound, path, &mut stats);
-    let random = random_shortcut(model, bound, &greedy, rng, RANDOM_ATTEMPTS, deadline, &mut stats);
-    let out = greedy_shortcut(model, bound, &random, &mut stats);
+    let greedy = greedy_shortcut(model, bound, test, path, &mut stats);
+    let random = random_shortcut(model, bound, test, &greedy, rng, deadline, &mut stats);
+    let out = greedy_shortcut(model, bound, test, &random, &mut stats);
     stats.length_after = joint_length(&out);
     stats.ms = began.elapsed().as_secs_f64() * 1e3;
     (out, stats)
@@ -165,7 +196,7 @@ mod tests {
         let bound = MotionBound::new(&arm);
         let path = vec![vec![0.0; 6], vec![0.5, 0.5, 0.0, 0.0, 0.0, 0.0], vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0]];
         let mut rng = StdRng::seed_from_u64(3);
-        let (out, stats) = shorten(&model, &bound, &path, &mut rng, None);
+        let (out, stats) = shorten(&model, &bound, EdgeTest::Certified, &path, &mut rng, None);
         assert_eq!(out, vec![path[0].clone(), path[2].clone()]);
         assert!((stats.length_before - 2.0 * 0.5_f64.hypot(0.5)).abs() < 1e-12);
         assert!((stats.length_after - 1.0).abs() < 1e-12);
