@@ -158,17 +158,23 @@ impl RobotBodies {
                     }
                 }
                 let (lo, hi) = Self::group_box(group);
+                // Far solids: the nearest of their box gaps stands in for every ball (a root
+                // only for a new nearest).
+                let mut far_squared = Real::INFINITY;
                 for s in &scene.analytic {
                     let gap_squared = s.box_gap_squared(&lo, &hi);
                     if gap_squared > FAR_GAP * FAR_GAP {
-                        let bound = gap_squared.sqrt().min(scene.cap) - scene.clearance;
-                        out.iter_mut().for_each(|o| *o = o.min(bound));
+                        far_squared = far_squared.min(gap_squared);
                         continue;
                     }
                     for (b, o) in group.iter().zip(out.iter_mut()) {
                         let d = s.signed_distance([b[0], b[1], b[2]]).min(scene.cap) - b[3];
                         *o = o.min(d - scene.clearance);
                     }
+                }
+                if far_squared < Real::INFINITY {
+                    let bound = far_squared.sqrt().min(scene.cap) - scene.clearance;
+                    out.iter_mut().for_each(|o| *o = o.min(bound));
                 }
                 for &k in &scene.slow {
                     let s = &solids.all()[k];
