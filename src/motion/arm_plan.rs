@@ -59,7 +59,7 @@ pub const POLISH_STEP_MM: Real = 100.0;
 /// Most eagles of the polish (the request's `population` when smaller).
 pub const POLISH_POPULATION: usize = 4;
 /// Most iterations of the polish (the request's `iterations` when fewer).
-pub const POLISH_ITERATIONS: usize = 3;
+pub const POLISH_ITERATIONS: usize = 2;
 /// Most interior vertices the polish searches (6 joints each).
 pub const POLISH_MAX_VERTICES: usize = 12;
 /// Final memories of the polish tried, best first, when its best is not certified.

@@ -60,6 +60,11 @@ pub struct Jet {
 }
 
 impl Piece {
+    /// True for a straight piece (a stretch of one of the polyline's edges).
+    pub fn is_line(&self) -> bool {
+        matches!(self.shape, Shape::Line { .. })
+    }
+
     /// Writes the jet at local arc length `sigma` (rad, clamped to the piece) into `out`.
     pub fn eval(&self, sigma: Real, out: &mut Jet) {
         let sigma = sigma.clamp(0.0, self.length);

@@ -17,11 +17,15 @@
 //! ([`time_path_jerk`]) are used: they stay on the polyline.
 //! Every delivery is also checked for the controller's clock and the jerk
 //! ([`verify_clock`]).
+//!
+//! **A certified path** ([`deliver_certified`], arm mode): the samples that lie on one of the
+//! path's straight pieces bound stretches of edges already certified, so only the motions
+//! through the blends and across the corners are certified again.
 
 use super::blend::DEFAULT_MAX_DEVIATION;
 use super::collision::CollisionModel;
 use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk, time_path_jerk_blended};
-use super::verify::verify_trajectory;
+use super::verify::{verify_trajectory, verify_trajectory_on_lines};
 use super::verify_clock::verify_clock;
 use crate::kinematics::ArmSpec;
 use crate::limits::MAX_TRAJECTORY_POINTS;
@@ -51,6 +55,8 @@ struct Settings {
     velocity_scaling: Real,
     acceleration_scaling: Real,
     dt: Real,
+    /// The path's smallest certified clearance (mm) when every edge of it is certified free.
+    certified: Option<Real>,
 }
 
 /// Samples `timed`, verifies the samples and computes the tool path.
@@ -61,10 +67,15 @@ fn finish(
     (start, goal): (&[Real], &[Real]),
     settings: &Settings,
 ) -> Result<Delivered, String> {
-    let (mut trajectory, dt) = timed.sampled(arm.joint_names(), settings.dt, MAX_TRAJECTORY_POINTS);
+    let (mut trajectory, dt, lines) = timed.sampled_on_lines(arm.joint_names(), settings.dt, MAX_TRAJECTORY_POINTS);
     let (vs, acc) = (settings.velocity_scaling, settings.acceleration_scaling);
-    let min = verify_trajectory(&trajectory, arm, vs, acc, model, start, goal)
-        .map_err(|e| format!("trajectory verification failed: {e}"))?;
+    let verified = match settings.certified {
+        Some(clearance) => {
+            verify_trajectory_on_lines(&trajectory, arm, (vs, acc), model, (start, goal), (&lines, clearance))
+        }
+        None => verify_trajectory(&trajectory, arm, vs, acc, model, start, goal),
+    };
+    let min = verified.map_err(|e| format!("trajectory verification failed: {e}"))?;
     let jerk: Option<Vec<Real>> =
         arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * settings.acceleration_scaling).collect());
     verify_clock(&trajectory, dt, jerk.as_deref()).map_err(|e| format!("trajectory verification failed: {e}"))?;
@@ -95,14 +106,40 @@ pub fn deliver_with(
     arm: &ArmSpec,
     model: &CollisionModel,
     joints: &[Vec<Real>],
+    scaling: (Real, Real, Real),
+    deviations: &[Real],
+) -> Result<Delivered, String> {
+    deliver_inner(arm, model, joints, scaling, deviations, None)
+}
+
+/// [`deliver`] for a path certified free edge by edge, whose smallest certified clearance is
+/// `path_clearance` (mm): the samples on the path's own edges are covered by their edges'
+/// certificates, so only the motions through the blends and across the corners are certified
+/// again ([`verify_trajectory_on_lines`]). `(velocity_scaling, acceleration_scaling, dt)` as
+/// there.
+pub fn deliver_certified(
+    arm: &ArmSpec,
+    model: &CollisionModel,
+    joints: &[Vec<Real>],
+    path_clearance: Real,
+    scaling: (Real, Real, Real),
+) -> Result<Delivered, String> {
+    deliver_inner(arm, model, joints, scaling, &BLEND_DEVIATIONS, Some(path_clearance))
+}
+
+fn deliver_inner(
+    arm: &ArmSpec,
+    model: &CollisionModel,
+    joints: &[Vec<Real>],
     (velocity_scaling, acceleration_scaling, dt): (Real, Real, Real),
     deviations: &[Real],
+    certified: Option<Real>,
 ) -> Result<Delivered, String> {
     let (start, goal) = match (joints.first(), joints.last()) {
         (Some(s), Some(g)) => (s.as_slice(), g.as_slice()),
         _ => return Err("the joint path is empty".into()),
     };
-    let settings = Settings { velocity_scaling, acceleration_scaling, dt };
+    let settings = Settings { velocity_scaling, acceleration_scaling, dt, certified };
     let (v, a) = (&arm.max_velocity, &arm.max_acceleration);
     if let Some(j) = &arm.max_jerk {
         let stopping =

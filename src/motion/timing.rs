@@ -349,6 +349,36 @@ impl TimedPath {
     /// samples (`dt` grows to fit, and the period used is returned). The last sample is the
     /// goal exactly, at rest. Returns the trajectory and its period (s).
     pub fn sampled(&self, joint_names: Vec<String>, dt: Real, max_points: usize) -> (Trajectory, Real) {
+        let (trajectory, dt, _) = self.sampled_on_lines(joint_names, dt, max_points);
+        (trajectory, dt)
+    }
+
+    /// The straight piece the sample at time `t` (s) lies on: for the exact polyline every
+    /// piece is one of the path's edges; for a blended path its lines (not its arcs); `None` for
+    /// an arc and for the jerk-limited timings (whose splines leave the polyline).
+    fn line_at(&self, t: Real) -> Option<usize> {
+        match &self.kind {
+            Kind::Polyline(pieces) => {
+                let idx = pieces.partition_point(|p| p.t0 + p.duration() <= t);
+                Some(idx.min(pieces.len().checked_sub(1)?))
+            }
+            Kind::Blended { path, profile, .. } => {
+                let pieces = path.pieces();
+                let piece = if t >= self.duration { pieces.len().checked_sub(1)? } else { profile.state(t).0 };
+                pieces.get(piece).filter(|p| p.is_line()).map(|_| piece)
+            }
+            Kind::Jerk(_) | Kind::JerkBlended(_) => None,
+        }
+    }
+
+    /// [`Self::sampled`], with per sample the straight piece it lies on ([`Self::line_at`]):
+    /// two consecutive samples on the same piece bound a stretch of one of the path's edges.
+    pub fn sampled_on_lines(
+        &self,
+        joint_names: Vec<String>,
+        dt: Real,
+        max_points: usize,
+    ) -> (Trajectory, Real, Vec<Option<usize>>) {
         let max_points = max_points.max(2);
         let (mut dt, mut n) = match &self.kind {
             Kind::Jerk(jerk) => (jerk.dt(), jerk.periods()),
@@ -363,6 +393,7 @@ impl TimedPath {
         let n = n.max(1);
         let clock = n as Real * dt;
         let r = if clock > 0.0 { (self.duration / clock).min(1.0) } else { 1.0 };
+        let lines = (0..=n).map(|k| self.line_at(k as Real * dt * r)).collect();
         let mut points: Vec<TrajectoryPoint> = (0..=n)
             .map(|k| {
                 let t = k as Real * dt;
@@ -384,7 +415,7 @@ impl TimedPath {
             last.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
         let trajectory = Trajectory { joint_names, points, duration: clock, min_clearance: None };
-        (trajectory, dt)
+        (trajectory, dt, lines)
     }
 }
 

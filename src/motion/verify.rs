@@ -69,6 +69,58 @@ pub fn verify_trajectory(
     start: &[Real],
     goal: &[Real],
 ) -> Result<Real, VerifyError> {
+    verify_limits(trajectory, arm, (velocity_scaling, acceleration_scaling), (start, goal))?;
+    let bound = MotionBound::for_model(model);
+    certify_polyline(model, &bound, trajectory.points.iter().map(|p| p.positions.as_slice()))
+        .map_err(|(sample, check)| VerifyError::Collision { sample, check })
+}
+
+/// [`verify_trajectory`] for the samples of a path certified edge by edge (whose smallest
+/// certified clearance is `path_clearance`, mm): `lines[k]` names the straight piece of the
+/// path sample `k` lies on ([`super::timing::TimedPath::sampled_on_lines`]), and a motion between
+/// two samples on the same piece is a stretch of a certified edge, so only the other motions
+/// (through the blends, across the corners) are certified here, run by run. Returns the
+/// smallest of `path_clearance` and the clearances measured here (mm).
+pub fn verify_trajectory_on_lines(
+    trajectory: &Trajectory,
+    arm: &ArmSpec,
+    scaling: (Real, Real),
+    model: &CollisionModel,
+    (start, goal): (&[Real], &[Real]),
+    (lines, path_clearance): (&[Option<usize>], Real),
+) -> Result<Real, VerifyError> {
+    verify_limits(trajectory, arm, scaling, (start, goal))?;
+    let points: Vec<&[Real]> = trajectory.points.iter().map(|p| p.positions.as_slice()).collect();
+    if lines.len() != points.len() {
+        return verify_trajectory(trajectory, arm, scaling.0, scaling.1, model, start, goal);
+    }
+    let on_one_line = |k: usize| lines[k].is_some() && lines[k] == lines[k + 1];
+    let bound = MotionBound::for_model(model);
+    let mut min = path_clearance;
+    let mut k = 0;
+    while k + 1 < points.len() {
+        if on_one_line(k) {
+            k += 1;
+            continue;
+        }
+        let first = k;
+        while k + 1 < points.len() && !on_one_line(k) {
+            k += 1;
+        }
+        let run = certify_polyline(model, &bound, points[first..=k].iter().copied())
+            .map_err(|(sample, check)| VerifyError::Collision { sample: first + sample, check })?;
+        min = min.min(run);
+    }
+    Ok(min)
+}
+
+/// The limits, endpoints and rest checks of [`verify_trajectory`], without the collision check.
+fn verify_limits(
+    trajectory: &Trajectory,
+    arm: &ArmSpec,
+    (velocity_scaling, acceleration_scaling): (Real, Real),
+    (start, goal): (&[Real], &[Real]),
+) -> Result<(), VerifyError> {
     for (sample, p) in trajectory.points.iter().enumerate() {
         for joint in 0..arm.dof() {
             let lim = arm.joint_limits[joint];
@@ -98,7 +150,59 @@ pub fn verify_trajectory(
             return Err(VerifyError::Endpoint { which, error });
         }
     }
-    let bound = MotionBound::for_model(model);
-    certify_polyline(model, &bound, trajectory.points.iter().map(|p| p.positions.as_slice()))
-        .map_err(|(sample, check)| VerifyError::Collision { sample, check })
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Sphere;
+    use crate::motion::certificate::certify_path;
+    use crate::motion::timing::time_path_blended;
+    use std::f64::consts::FRAC_1_SQRT_2;
+
+    /// A right-angle corner in joint space, blended 0.4 rad, and spheres of growing radius at
+    /// the tool point of a configuration just inside the corner: once the blend cuts through a
+    /// sphere the polyline still clears, the check on lines must refuse the blended samples as
+    /// the full check does, and it must pass whatever the full check passes.
+    #[test]
+    fn the_check_on_lines_still_catches_a_blend_through_an_obstacle() {
+        // Thin links, so a sphere near the tool meets only the tool's neighbourhood.
+        let arm = ArmSpec { link_radius: 1.0, ..ArmSpec::paper() };
+        let b = [0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
+        let at = |d0: Real, d1: Real| -> Vec<Real> {
+            let mut q = b.to_vec();
+            q[1] += d0;
+            q[2] += d1;
+            q
+        };
+        let path = vec![at(-1.2, 0.0), at(0.0, 0.0), at(0.0, 1.2)];
+        // The arc's midpoint: 0.4 rad from the corner along the bisector, 0.28 rad from the edges.
+        let inside = at(-0.4 * FRAC_1_SQRT_2, 0.4 * FRAC_1_SQRT_2);
+        let tool = CollisionModel::new(&arm, &[], 0.0).tool_point(&inside, &mut Vec::new());
+        let timed = time_path_blended(&path, &arm.max_velocity, &arm.max_acceleration, 1.0, 1.0, 0.4).expect("timed");
+        let (trajectory, _, lines) = timed.sampled_on_lines(arm.joint_names(), 0.004, 100_000);
+        assert!(lines.iter().any(Option::is_none), "the blend has no arc: the test checks nothing");
+        let (start, goal) = (path[0].as_slice(), path[2].as_slice());
+        let mut caught = 0;
+        for k in 1..40 {
+            let sphere = Sphere { center: [tool.x, tool.y, tool.z], radius: 5.0 * k as Real };
+            let model = CollisionModel::new(&arm, &[sphere], 0.0);
+            let Ok(clearance) = certify_path(&model, &MotionBound::for_model(&model), &path) else { break };
+            let full = verify_trajectory(&trajectory, &arm, 1.0, 1.0, &model, start, goal);
+            let on_lines =
+                verify_trajectory_on_lines(&trajectory, &arm, (1.0, 1.0), &model, (start, goal), (&lines, clearance));
+            if full.is_ok() {
+                assert!(on_lines.is_ok(), "radius {}: {on_lines:?}", sphere.radius);
+            } else {
+                assert!(
+                    on_lines.is_err(),
+                    "radius {}: the blend collides but the check on lines passed",
+                    sphere.radius
+                );
+                caught += 1;
+            }
+        }
+        assert!(caught > 0, "no sphere cut the blend but not the polyline: the test checks nothing");
+    }
 }

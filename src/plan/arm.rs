@@ -11,7 +11,7 @@ use crate::kinematics::{ArmSpec, RobotModel};
 use crate::math::Real;
 use crate::motion::arm_plan::{ArmSettings, plan_arm};
 use crate::motion::collision::CollisionModel;
-use crate::motion::deliver::deliver;
+use crate::motion::deliver::deliver_certified;
 use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
 use crate::planning::RunControl;
 
@@ -127,12 +127,17 @@ pub fn plan_arm_mode(
         refine: request.refine,
     };
     let plan = plan_arm(&arm, &model, &start, &goal, &settings, control)?;
-    let delivered =
-        deliver(&arm, &model, &plan.joints, request.velocity_scaling, request.acceleration_scaling, request.dt)
-            .map_err(|message| PlanError::PlanningFailed {
-                details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
-                message,
-            })?;
+    let delivered = deliver_certified(
+        &arm,
+        &model,
+        &plan.joints,
+        plan.min_clearance,
+        (request.velocity_scaling, request.acceleration_scaling, request.dt),
+    )
+    .map_err(|message| PlanError::PlanningFailed {
+        details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
+        message,
+    })?;
     let mut warnings = Vec::new();
     if delivered.dt > request.dt {
         warnings.push(super::Warning {
