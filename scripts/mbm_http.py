@@ -77,7 +77,7 @@ def main():
                 break
             except OSError:
                 time.sleep(0.05)
-        times, solved, failed = [], 0, 0
+        times, served, solved, failed = [], [], 0, 0
         for family, name, data in bodies:
             req = urllib.request.Request(base + "/v1/plan", data=data, headers={"content-type": "application/json"})
             began = time.perf_counter()
@@ -89,15 +89,20 @@ def main():
                 text = e.read()
                 ok = False
             ms = (time.perf_counter() - began) * 1e3
-            if ok and json.loads(text).get("trajectory") is not None:
+            answer_json = json.loads(text) if ok else {}
+            if answer_json.get("trajectory") is not None:
                 solved += 1
                 times.append(ms)
+                served.append(answer_json.get("elapsed_ms", 0.0))
             else:
                 failed += 1
+        overheads = [t - e for t, e in zip(times, served)]
         times.sort()
         # Nearest rank, as `eyrie mbm` reports it.
         p95 = times[max(1, math.ceil(0.95 * len(times))) - 1]
         print(f"problems {len(bodies)}, solved {solved}, refused or failed {failed}")
+        print(f"the server's own elapsed_ms over solved: median {statistics.median(served):.2f}; "
+              f"request to response less elapsed_ms: median {statistics.median(overheads):.2f}")
         print(f"request to response over solved (ms): mean {statistics.mean(times):.2f}, "
               f"median {statistics.median(times):.2f}, p95 {p95:.2f}, max {times[-1]:.2f}")
     finally:

@@ -223,3 +223,24 @@ mod tests {
         assert!(!is_json(&h));
     }
 }
+
+/// A JSON response serialised into a buffer of the given capacity (bytes), reserved up front,
+/// so a large answer (a plan with its trajectory) is written without regrowing and copying.
+#[derive(Debug, Clone)]
+pub struct PresizedJson<T>(pub T, pub usize);
+
+impl<T: serde::Serialize> axum::response::IntoResponse for PresizedJson<T> {
+    fn into_response(self) -> axum::response::Response {
+        let mut body = Vec::with_capacity(self.1);
+        match serde_json::to_writer(&mut body, &self.0) {
+            Ok(()) => {
+                ([(header::CONTENT_TYPE, header::HeaderValue::from_static("application/json"))], body).into_response()
+            }
+            Err(e) => ApiError::new(ErrorDetail::new(
+                ErrorCode::Internal,
+                format!("the answer could not be written as JSON: {e}"),
+            ))
+            .into_response(),
+        }
+    }
+}

@@ -18,7 +18,7 @@ use utoipa_axum::routes;
 
 use super::AppState;
 use super::error::ApiError;
-use super::json::{ApiJson, from_value};
+use super::json::{ApiJson, PresizedJson, from_value};
 use super::metrics::Metrics;
 use crate::jobs::ErrorDetail;
 use crate::limits::{MAX_BATCH, MAX_BATCH_TRAJECTORY_POINTS};
@@ -111,13 +111,23 @@ pub async fn plan_on_pool(state: &AppState, mut spec: PlanSpec, deadline_ms: u64
 pub async fn plan(
     State(state): State<AppState>,
     ApiJson(mut request): ApiJson<PlanRequest>,
-) -> Result<Json<PlanResult>, ApiError> {
+) -> Result<PresizedJson<PlanResult>, ApiError> {
     request.arm = state.arms.resolve(request.arm.take());
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
     // Validate before queueing (once: the worker plans the spec): a request that can never
     // succeed is never told to retry.
     let spec = PlanSpec::new(request).inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
-    plan_on_pool(&state, spec, deadline_ms).await.map(Json)
+    let result = plan_on_pool(&state, spec, deadline_ms).await?;
+    let size = answer_size_hint(&result);
+    Ok(PresizedJson(result, size))
+}
+
+/// About the size of `result` as JSON (bytes): ≈ 480 per trajectory sample (time and three
+/// joint vectors) and 64 per tool-path point, plus 32 KiB for the rest.
+fn answer_size_hint(result: &PlanResult) -> usize {
+    let samples = result.trajectory.as_ref().map_or(0, |t| t.points.len());
+    let tool = result.tool_path.as_ref().map_or(0, Vec::len);
+    (32 << 10) + 480 * samples + 64 * tool
 }
 
 /// Many plan requests at once.
