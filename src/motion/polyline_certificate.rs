@@ -177,10 +177,10 @@ mod tests {
             qb[0] = -1.5 + 0.25 * k as Real;
             let path = samples(&qa, &qb, 200);
             let plain = super::super::certificate::certify_path(&model, &bound, &path);
-            let anchored = certify_polyline(&model, &bound, path.iter().map(Vec::as_slice));
-            assert_eq!(plain.is_ok(), anchored.is_ok(), "k={k}: {plain:?} vs {anchored:?}");
-            if let (Ok(a), Ok(b)) = (plain, anchored) {
-                assert!(b >= a, "the anchored minimum is over fewer samples: {b} < {a}");
+            let bisected = certify_polyline(&model, &bound, path.iter().map(Vec::as_slice));
+            assert_eq!(plain.is_ok(), bisected.is_ok(), "k={k}: {plain:?} vs {bisected:?}");
+            if let (Ok(a), Ok(b)) = (plain, bisected) {
+                assert!(b >= a, "the bisected minimum is over fewer samples: {b} < {a}");
             }
             blocked += usize::from(plain.is_err());
         }

@@ -1,7 +1,7 @@
 //! The last gate before a trajectory is returned: every sample within the joint, velocity and
 //! acceleration limits (1e-9 relative tolerance), the endpoints reproduced within 1e-9 rad, at
 //! rest at both ends, and the sampled motion re-certified collision-free between every pair of
-//! consecutive samples (the straight joint motion a controller interpolates), from anchors
+//! consecutive samples (the straight joint motion a controller interpolates), by bisection over the samples
 //! ([`super::polyline_certificate`]).
 
 use super::certificate::{EdgeCheck, MotionBound};
