@@ -33,8 +33,10 @@ const ROUNDING: Real = 1e-12;
 struct Measured {
     clear: Clearances,
     pts: Vec<Vector>,
-    /// Row lists in use, by slot, and the slots free for reuse.
+    /// Row lists by slot, how many stretches still to check end at each, and the slots free
+    /// for reuse.
     rows: Vec<Vec<Real>>,
+    uses: Vec<usize>,
     free: Vec<usize>,
 }
 
@@ -44,6 +46,7 @@ impl Measured {
         model.clearances_into(q, &mut self.pts, &mut self.clear);
         let slot = self.free.pop().unwrap_or_else(|| {
             self.rows.push(Vec::new());
+            self.uses.push(0);
             self.rows.len() - 1
         });
         let rows = &mut self.rows[slot];
@@ -52,9 +55,17 @@ impl Measured {
         (slot, self.clear.min())
     }
 
-    /// Gives `slot` back once no stretch still to check ends there.
-    fn release(&mut self, slot: usize) {
-        self.free.push(slot);
+    /// `n` more stretches still to check end at `slot`.
+    fn hold(&mut self, slot: usize, n: usize) {
+        self.uses[slot] += n;
+    }
+
+    /// One stretch ending at `slot` is checked; the slot is free once none is left.
+    fn done_with(&mut self, slot: usize) {
+        self.uses[slot] -= 1;
+        if self.uses[slot] == 0 {
+            self.free.push(slot);
+        }
     }
 }
 
@@ -102,17 +113,8 @@ pub fn certify_polyline<'p>(
     }
     // Stretches (first sample, its slot, last sample, its slot); the left half on top.
     let mut stack = vec![(ends[0].0, ends[0].1, ends[1].0, ends[1].1)];
-    // How many stretches still to check end at each slot (a slot is shared by two halves).
-    let mut uses = vec![0usize; 0];
-    let hold = |uses: &mut Vec<usize>, slot: usize, by: isize| {
-        if uses.len() <= slot {
-            uses.resize(slot + 1, 0);
-        }
-        uses[slot] = (uses[slot] as isize + by) as usize;
-        uses[slot]
-    };
-    hold(&mut uses, ends[0].1, 1);
-    hold(&mut uses, ends[1].1, 1);
+    measured.hold(ends[0].1, 1);
+    measured.hold(ends[1].1, 1);
     while let Some((a, sa, b, sb)) = stack.pop() {
         for (m, (pb, pa)) in moved.iter_mut().zip(prefix[b * n..(b + 1) * n].iter().zip(&prefix[a * n..(a + 1) * n])) {
             *m = (pb - pa) * (1.0 + ROUNDING);
@@ -134,18 +136,15 @@ pub fn certify_polyline<'p>(
                     return Err((mid - 1, EdgeCheck::Collision { t: 1.0, clearance: c }));
                 }
                 min = min.min(c);
-                hold(&mut uses, sa, 1);
-                hold(&mut uses, sb, 1);
-                hold(&mut uses, sm, 2);
+                // The halves take over the stretch's ends and share the middle.
+                measured.hold(sm, 2);
                 stack.push((mid, sm, b, sb));
                 stack.push((a, sa, mid, sm));
+                continue;
             }
         }
-        for slot in [sa, sb] {
-            if hold(&mut uses, slot, -1) == 0 {
-                measured.release(slot);
-            }
-        }
+        measured.done_with(sa);
+        measured.done_with(sb);
     }
     Ok(min)
 }
