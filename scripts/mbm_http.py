@@ -11,6 +11,7 @@ server by its PID. The request body is encoded before the clock starts.
 """
 
 import argparse
+import http.client
 import json
 import math
 import pathlib
@@ -78,16 +79,14 @@ def main():
             except OSError:
                 time.sleep(0.05)
         times, served, solved, failed = [], [], 0, 0
+        # One kept-alive connection, as a cell controller holds one.
+        connection = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
         for family, name, data in bodies:
-            req = urllib.request.Request(base + "/v1/plan", data=data, headers={"content-type": "application/json"})
             began = time.perf_counter()
-            try:
-                with urllib.request.urlopen(req, timeout=60) as answer:
-                    text = answer.read()
-                ok = True
-            except urllib.error.HTTPError as e:
-                text = e.read()
-                ok = False
+            connection.request("POST", "/v1/plan", body=data, headers={"content-type": "application/json"})
+            answer = connection.getresponse()
+            text = answer.read()
+            ok = answer.status == 200
             ms = (time.perf_counter() - began) * 1e3
             answer_json = json.loads(text) if ok else {}
             if answer_json.get("trajectory") is not None:
@@ -103,6 +102,7 @@ def main():
         print(f"problems {len(bodies)}, solved {solved}, refused or failed {failed}")
         print(f"the server's own elapsed_ms over solved: median {statistics.median(served):.2f}; "
               f"request to response less elapsed_ms: median {statistics.median(overheads):.2f}")
+        connection.close()
         print(f"request to response over solved (ms): mean {statistics.mean(times):.2f}, "
               f"median {statistics.median(times):.2f}, p95 {p95:.2f}, max {times[-1]:.2f}")
     finally:

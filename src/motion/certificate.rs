@@ -26,7 +26,9 @@
 //! `|p − o_j| ≤ R_{b,j} = Σ_{m=j+1}^{k-1} |t_m| + |c_b| + r_b`, in every configuration. Its
 //! speed from joint `j` is `|q̇_j| · dist(p, axis_j) ≤ |q̇_j| · R_{b,j}`, so along the straight
 //! motion it moves at most `Σ_j R_{b,j} |Δq_j|` (mm), the same bound as above; joints `j ≥ k`
-//! do not move it (`R_{b,j} = 0`). For a pair on frames `k_a ≤ k_b`, joints `j < k_a` move
+//! do not move it (`R_{b,j} = 0`). A ball's clearance is its centre's distance less its
+//! radius, which changes no faster than the centre moves, so for a ball `r_b` is left out (its
+//! centre is `c_b`). For a pair on frames `k_a ≤ k_b`, joints `j < k_a` move
 //! both bodies rigidly together, so only `k_a ≤ j < k_b` count. The flange point uses the
 //! chain's tip offset in place of `|c_b| + r_b`.
 
@@ -143,7 +145,9 @@ impl MotionBound {
             .bodies
             .iter()
             .map(|b| {
-                (0..n).map(|j| if b.frame > j { reach(j, b.frame) + b.center.norm() + b.radius } else { 0.0 }).collect()
+                // A ball's clearance moves with its centre; any other shape's with its farthest point.
+                let extent = if b.ball.is_some() { 0.0 } else { b.radius };
+                (0..n).map(|j| if b.frame > j { reach(j, b.frame) + b.center.norm() + extent } else { 0.0 }).collect()
             })
             .collect();
         per_segment.push((0..n).map(|j| reach(j, n) + r.chain.tip.origin.norm()).collect());

@@ -49,8 +49,9 @@ enum Bounds {
     /// On a line (`q'` constant, `q'' = 0`): `x ≤ x_max`, `|u| ≤ u_max`.
     Line { x_max: Real, u_max: Real },
     /// On an arc: `x ≤ x_max`, `x + 2Δu ≤ x_max_right`, and the acceleration bounds at both
-    /// ends as linear constraints.
-    Arc { x_max: Real, x_max_right: Real, accel: Vec<Lin> },
+    /// ends as linear constraints; `fixed_top` is the top of `K_k` from every constraint but
+    /// the reach `x + 2Δu ≤ hi_{k+1}` (the only one that changes between passes).
+    Arc { x_max: Real, x_max_right: Real, accel: Vec<Lin>, fixed_top: Real },
 }
 
 /// One grid interval: a slice `[sigma, sigma + delta]` of piece `piece`.
@@ -100,61 +101,75 @@ fn arc_bounds(p: &Piece, sigma: Real, end: Real, vmax: &[Real], amax: &[Real]) -
         }
     }
     let (x_max, x_max_right) = (velocity_bound(&left, vmax), velocity_bound(&right, vmax));
-    Bounds::Arc { x_max, x_max_right, accel }
+    let mut fixed = accel.clone();
+    fixed.extend(fixed_arc_constraints(x_max, two_delta));
+    let fixed_top = top_of_controllable(&fixed);
+    Bounds::Arc { x_max, x_max_right, accel, fixed_top }
+}
+
+/// An arc interval's constraints besides its acceleration bounds and the reach
+/// `x + 2Δu ≤ hi_{k+1}`: `x ≤ x_max`, `x ≥ 0`, `x + 2Δu ≥ 0`.
+fn fixed_arc_constraints(x_max: Real, two_delta: Real) -> [Lin; 3] {
+    [Lin { cx: 1.0, cu: 0.0, b: x_max }, Lin { cx: -1.0, cu: 0.0, b: 0.0 }, Lin { cx: -1.0, cu: -two_delta, b: 0.0 }]
 }
 
 impl Interval {
-    /// All constraints on `(x_k, u)` of an arc interval given `hi_next`, the top of `K_{k+1}`.
-    fn arc_constraints(&self, hi_next: Real, out: &mut Vec<Lin>) {
-        out.clear();
-        if let Bounds::Arc { x_max, x_max_right, accel } = &self.bounds {
-            let two_delta = 2.0 * self.delta;
-            out.extend_from_slice(accel);
-            out.push(Lin { cx: 1.0, cu: 0.0, b: *x_max });
-            out.push(Lin { cx: -1.0, cu: 0.0, b: 0.0 });
-            out.push(Lin { cx: 1.0, cu: two_delta, b: x_max_right.min(hi_next) });
-            out.push(Lin { cx: -1.0, cu: -two_delta, b: 0.0 });
-        }
+    /// The reach constraint `x + 2Δu ≤ min(x_max_right, hi_next)` of an arc interval.
+    fn reach(&self, x_max_right: Real, hi_next: Real) -> Lin {
+        Lin { cx: 1.0, cu: 2.0 * self.delta, b: x_max_right.min(hi_next) }
     }
 
-    /// The top of `K_k` given `hi_next`, the top of `K_{k+1}`.
-    fn top(&self, hi_next: Real, scratch: &mut Vec<Lin>) -> Real {
-        match self.bounds {
+    /// The top of `K_k` given `hi_next`, the top of `K_{k+1}`: for an arc, the fixed top and
+    /// the reach paired with every lower bound on `u` (the same pairs as eliminating all).
+    fn top(&self, hi_next: Real) -> Real {
+        match &self.bounds {
             Bounds::Line { x_max, u_max } => x_max.min(hi_next + 2.0 * self.delta * u_max),
-            Bounds::Arc { .. } => {
-                self.arc_constraints(hi_next, scratch);
-                top_of_controllable(scratch)
+            Bounds::Arc { x_max, x_max_right, accel, fixed_top } => {
+                let reach = self.reach(*x_max_right, hi_next);
+                let fixed = fixed_arc_constraints(*x_max, 2.0 * self.delta);
+                fixed_top.min(paired_top(accel, &reach)).min(paired_top(&fixed, &reach)).max(0.0)
             }
         }
     }
 
     /// The largest `u` at `x` that lands in `[0, hi_next]`.
-    fn largest_control(&self, x: Real, hi_next: Real, scratch: &mut Vec<Lin>) -> Real {
-        match self.bounds {
-            Bounds::Line { x_max, u_max } => u_max.min((hi_next.min(x_max) - x) / (2.0 * self.delta)),
-            Bounds::Arc { .. } => {
-                self.arc_constraints(hi_next, scratch);
-                scratch.iter().filter(|c| c.cu > 0.0).map(|c| (c.b - c.cx * x) / c.cu).fold(Real::INFINITY, Real::min)
-            }
+    fn largest_control(&self, x: Real, hi_next: Real) -> Real {
+        match &self.bounds {
+            Bounds::Line { x_max, u_max } => u_max.min((hi_next.min(*x_max) - x) / (2.0 * self.delta)),
+            Bounds::Arc { x_max_right, accel, .. } => accel
+                .iter()
+                .chain(&[self.reach(*x_max_right, hi_next)])
+                .filter(|c| c.cu > 0.0)
+                .map(|c| (c.b - c.cx * x) / c.cu)
+                .fold(Real::INFINITY, Real::min),
         }
     }
 }
 
-/// Largest `x` for which some `u` satisfies all of `cons` (Fourier–Motzkin on `u`).
+/// Largest `x` (at least 0) for which some `u` satisfies all of `cons` (Fourier–Motzkin on
+/// `u`: the bounds `x ≤ b/cx`, and every lower bound on `u` paired with every upper bound).
 fn top_of_controllable(cons: &[Lin]) -> Real {
     let mut hi = Real::INFINITY;
     for c in cons.iter().filter(|c| c.cu == 0.0 && c.cx > 0.0) {
         hi = hi.min(c.b / c.cx);
     }
-    for l in cons.iter().filter(|c| c.cu < 0.0) {
-        for h in cons.iter().filter(|c| c.cu > 0.0) {
-            let coef = h.cu * l.cx - l.cu * h.cx;
-            if coef > 0.0 {
-                hi = hi.min((h.cu * l.b - l.cu * h.b) / coef);
-            }
-        }
+    for h in cons.iter().filter(|c| c.cu > 0.0) {
+        hi = hi.min(paired_top(cons, h));
     }
     hi.max(0.0)
+}
+
+/// The smallest bound on `x` from pairing the upper bound `h` on `u` with every lower bound
+/// on `u` of `lows` (infinite when none pairs).
+fn paired_top(lows: &[Lin], h: &Lin) -> Real {
+    let mut hi = Real::INFINITY;
+    for l in lows.iter().filter(|c| c.cu < 0.0) {
+        let coef = h.cu * l.cx - l.cu * h.cx;
+        if coef > 0.0 {
+            hi = hi.min((h.cu * l.b - l.cu * h.b) / coef);
+        }
+    }
+    hi
 }
 
 fn grid(path: &BlendedPath, vmax: &[Real], amax: &[Real]) -> Vec<Interval> {
@@ -189,14 +204,13 @@ impl Profile {
                 || (intervals[k + 1].piece != intervals[k].piece && path.pieces()[intervals[k].piece].stop_at_end)
         };
         let mut hi = vec![0.0; n + 1];
-        let mut scratch = Vec::with_capacity(4 + 4 * amax.len());
         for k in (0..n).rev() {
-            hi[k] = if k == 0 || stop_after(k - 1) { 0.0 } else { intervals[k].top(hi[k + 1], &mut scratch).max(0.0) };
+            hi[k] = if k == 0 || stop_after(k - 1) { 0.0 } else { intervals[k].top(hi[k + 1]).max(0.0) };
         }
         let (mut x, mut u, mut t) = (vec![0.0; n + 1], vec![0.0; n], vec![0.0; n + 1]);
         for (k, iv) in intervals.iter().enumerate() {
             let two_delta = 2.0 * iv.delta;
-            x[k + 1] = (x[k] + two_delta * iv.largest_control(x[k], hi[k + 1], &mut scratch)).clamp(0.0, hi[k + 1]);
+            x[k + 1] = (x[k] + two_delta * iv.largest_control(x[k], hi[k + 1])).clamp(0.0, hi[k + 1]);
             u[k] = (x[k + 1] - x[k]) / two_delta;
             let dt = two_delta / (x[k].sqrt() + x[k + 1].sqrt());
             if !dt.is_finite() {

@@ -15,7 +15,7 @@ use super::collision::CollisionModel;
 use crate::math::Real;
 
 /// Largest movement (mm) of any body between two pre-check samples.
-pub const PRECHECK_STEP_MM: Real = 40.0;
+pub const PRECHECK_STEP_MM: Real = 80.0;
 /// Most interior samples of one pre-check (a power of two less one).
 pub const PRECHECK_MAX_SAMPLES: usize = 31;
 

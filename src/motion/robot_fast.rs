@@ -23,10 +23,10 @@ use crate::math::Real;
 
 /// Beyond this gap (mm) between a link's box and a solid's box, the gap stands in for every
 /// ball's distance (a lower bound; the certificate needs no more when this far).
-pub const FAR_GAP: Real = 150.0;
+pub const FAR_GAP: Real = 40.0;
 /// Beyond this gap (mm, insets added) between the balls holding two links, the gap stands in
 /// for the distance of every checked pair between them (a lower bound).
-pub const SELF_FAR_GAP: Real = 150.0;
+pub const SELF_FAR_GAP: Real = 30.0;
 
 /// A request's obstacles laid out for the hot loop.
 #[derive(Debug, Clone, Default)]
