@@ -287,6 +287,17 @@ impl CollisionModel {
         self
     }
 
+    /// The same model keeping `extra` (mm) more from every obstacle (self pairs unchanged).
+    pub fn with_extra_clearance(&self, extra: Real) -> Self {
+        let mut out = self.clone();
+        out.clearance += extra;
+        out.reach.iter_mut().for_each(|r| *r += extra);
+        if out.fast.is_some() {
+            out.fast = Some(Arc::new(FastScene::new(&out.spheres, &out.solids, out.clearance, SOLID_CLEARANCE_CAP)));
+        }
+        out
+    }
+
     /// True when configuration `q` (rad) keeps more than the clearance from every obstacle and
     /// no checked pair overlaps; the sphere-robot hot loop stops at the first hit. `pts` is
     /// scratch.
@@ -495,5 +506,26 @@ mod tests {
         };
         assert_eq!((link, sphere), (0, 0));
         assert!((distance - 15.0).abs() < 1e-9, "{distance}");
+    }
+
+    #[test]
+    fn an_extra_clearance_moves_every_obstacle_closer_by_that_much() {
+        let arm = ArmSpec::paper();
+        // The base column's surface is 20 mm from the sphere's (previous test).
+        let sphere = Sphere { center: [100.0, 0.0, 72.0], radius: 50.0 };
+        let robot = crate::kinematics::RobotModel::from_dh(&arm);
+        for model in
+            [CollisionModel::new(&arm, &[sphere], 5.0), CollisionModel::from_robot(&robot, &[sphere], 5.0, false)]
+        {
+            let q = [0.0; 6];
+            let mut pts = Vec::new();
+            for (extra, free) in [(0.0, true), (14.0, true), (16.0, false)] {
+                let wide = model.with_extra_clearance(extra);
+                assert_eq!(wide.is_free(&q, &mut pts), free, "extra {extra}");
+                let mut c = Clearances::default();
+                wide.clearances_into(&q, &mut pts, &mut c);
+                assert!((c.min() - (15.0 - extra)).abs() < 1e-9, "extra {extra}: {}", c.min());
+            }
+        }
     }
 }
