@@ -20,9 +20,10 @@
 //!
 //! **A certified path** ([`deliver_certified`], arm mode): the samples that lie on one of the
 //! path's straight pieces bound stretches of edges already certified, so only the motions
-//! through the blends and across the corners are certified again.
+//! through the blends and across the corners are certified again; a blend size whose arcs
+//! touch an obstacle at a probe ([`an_arc_collides`]) is not timed at all.
 
-use super::blend::DEFAULT_MAX_DEVIATION;
+use super::blend::{BlendedPath, DEFAULT_MAX_DEVIATION};
 use super::collision::CollisionModel;
 use super::timing::{TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk, time_path_jerk_blended};
 use super::verify::{verify_trajectory, verify_trajectory_on_lines};
@@ -34,6 +35,23 @@ use crate::motion::Trajectory;
 
 /// Blend sizes (rad) tried in turn before the exact polyline timing.
 pub const BLEND_DEVIATIONS: [Real; 2] = [DEFAULT_MAX_DEVIATION, DEFAULT_MAX_DEVIATION / 5.0];
+
+/// Points probed on each blend arc before a blended timing of a certified path is tried.
+pub const ARC_PROBES: usize = 7;
+
+/// True when a probe of a blend arc of `blended` is in collision ([`ARC_PROBES`] per arc, the
+/// middle first). The blended trajectory's samples lie on its arcs, so its verification would
+/// almost surely fail: the timing and the verification are skipped for a smaller blend. This
+/// only saves time; a returned trajectory is always the verification's.
+fn an_arc_collides(model: &CollisionModel, blended: &BlendedPath) -> bool {
+    let (mut jet, mut pts) = (super::blend::Jet::default(), Vec::new());
+    blended.pieces().iter().filter(|p| !p.is_line()).any(|arc| {
+        (1..=ARC_PROBES).any(|k| {
+            arc.eval(arc.length * super::precheck::bit_reversed_fraction(k), &mut jet);
+            !model.is_free(&jet.q, &mut pts)
+        })
+    })
+}
 
 /// A verified trajectory and the tool positions at its samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,6 +179,9 @@ fn deliver_inner(
         return finish(arm, model, &stopping, (start, goal), &settings);
     }
     for &max_deviation in deviations {
+        if certified.is_some() && an_arc_collides(model, &BlendedPath::new(joints, max_deviation)) {
+            continue;
+        }
         let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {
             continue;
         };
@@ -173,4 +194,45 @@ fn deliver_inner(
     }
     let timed = time_path(joints, v, a, velocity_scaling, acceleration_scaling).map_err(|e| e.to_string())?;
     finish(arm, model, &timed, (start, goal), &settings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Sphere;
+    use crate::motion::certificate::{MotionBound, certify_path};
+    use crate::motion::verify::verify_trajectory;
+
+    #[test]
+    fn a_blend_whose_arc_collides_is_skipped_and_the_delivery_still_verified() {
+        // Thin links, so a sphere near the tool meets only the tool's neighbourhood.
+        let arm = ArmSpec { link_radius: 1.0, ..ArmSpec::paper() };
+        let b = [0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
+        let at = |d0: Real, d1: Real| -> Vec<Real> {
+            let mut q = b.to_vec();
+            q[1] += d0;
+            q[2] += d1;
+            q
+        };
+        let path = vec![at(-1.2, 0.0), at(0.0, 0.0), at(0.0, 1.2)];
+        let blended = BlendedPath::new(&path, DEFAULT_MAX_DEVIATION);
+        let arc = blended.pieces().iter().find(|p| !p.is_line()).expect("the corner is blended");
+        let mut jet = super::super::blend::Jet::default();
+        arc.eval(0.5 * arc.length, &mut jet);
+        let tool = CollisionModel::new(&arm, &[], 0.0).tool_point(&jet.q, &mut Vec::new());
+        let mut skipped = 0;
+        for k in 1..60 {
+            let sphere = Sphere { center: [tool.x, tool.y, tool.z], radius: 2.0 * k as Real };
+            let model = CollisionModel::new(&arm, &[sphere], 0.0);
+            let Ok(clearance) = certify_path(&model, &MotionBound::for_model(&model), &path) else { break };
+            if an_arc_collides(&model, &blended) {
+                skipped += 1;
+            }
+            let delivered = deliver_certified(&arm, &model, &path, clearance, (1.0, 1.0, 0.01)).expect("delivered");
+            let (start, goal) = (path[0].as_slice(), path[2].as_slice());
+            verify_trajectory(&delivered.trajectory, &arm, 1.0, 1.0, &model, start, goal)
+                .unwrap_or_else(|e| panic!("radius {}: {e}", sphere.radius));
+        }
+        assert!(skipped > 0, "no sphere touched the arc but not the polyline: the test checks nothing");
+    }
 }

@@ -29,7 +29,7 @@ pub struct PrecheckScratch {
 }
 
 /// The fraction of `k`-th sample (1-based) in bit-reversed order: 1/2, 1/4, 3/4, 1/8, …
-fn fraction(k: usize) -> Real {
+pub fn bit_reversed_fraction(k: usize) -> Real {
     let level = usize::BITS - 1 - k.leading_zeros();
     let offset = k - (1 << level);
     (2 * offset + 1) as Real / (1u64 << (level + 1)) as Real
@@ -49,7 +49,7 @@ pub fn blocked_at_a_sample(
     // Round up to a full bit-reversed level so the samples are evenly spread.
     let n = if n == 0 { 0 } else { (n + 1).next_power_of_two() - 1 };
     for k in 1..=n {
-        let t = fraction(k);
+        let t = bit_reversed_fraction(k);
         s.q.clear();
         s.q.extend(qa.iter().zip(&dq).map(|(a, d)| a + t * d));
         if !model.is_free(&s.q, &mut s.pts) {
@@ -101,7 +101,7 @@ mod tests {
 
     #[test]
     fn fractions_are_bit_reversed() {
-        let f: Vec<Real> = (1..=7).map(fraction).collect();
+        let f: Vec<Real> = (1..=7).map(bit_reversed_fraction).collect();
         assert_eq!(f, vec![0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875]);
     }
 
