@@ -73,15 +73,19 @@ fn check(scenes: &[ShapeScene]) {
     assert!(failed.is_empty(), "{failed:?}");
 }
 
-/// Not met yet, so a measurement rather than an asserting test. The reference (vias around
-/// each shape, chords pushed out, shortcut) on 2026-12-16: 301 846.152 mm, 311 834.019, 312
-/// 863.981 (had none), 313 888.543 (was ~2 % long); against it most IGEO paths are at 0.9999-1
-/// (312 0.99988, 313 0.99982, 311 0.99995), but the worst seeds are long: 312 1.0118 (2 of 30
-/// seeds), 313 1.0298 (1), 311 1.0113 (2), 302 1.00625 (1). Every path was clear.
+/// The scenes the selection was tuned on (detours from three stations along the line, five
+/// finalists): before, the worst seeds ended in a longer class (312: 1.0122 on 15 of 30 seeds,
+/// 313: 1.0301, 311: 1.0113), now every seed is within 0.02 % of the reference (which IGEO's
+/// paths undercut by up to 0.02 %).
 #[test]
-#[ignore = "target not met yet among solids (worst up to 1.03): a measurement, see the doc comment"]
-fn measure_shape_scenes() {
+fn igeo_reaches_the_shortest_length_among_solids() {
     check(&[shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)]);
+}
+
+/// Scenes drawn after the selection was fixed (seeds 321-324), none of them tuned on.
+#[test]
+fn igeo_reaches_the_shortest_length_among_unseen_solids() {
+    check(&[shaped(321, 2), shaped(322, 3), shaped(323, 4), shaped(324, 1)]);
 }
 
 /// Per seed: the ratio with and without the straight-line candidate, on the scenes that miss.

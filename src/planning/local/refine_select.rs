@@ -30,13 +30,18 @@ pub struct SelectOptions {
     pub coarse_points: usize,
     /// Most evaluations of one candidate's coarse stage (default 300).
     pub coarse_evaluations: usize,
-    /// Candidates refined fully, best coarse value first (default 3).
+    /// Candidates refined fully, best coarse value first (default 5).
     pub finalists: usize,
-    /// Detour candidates added to the flock's: start → one point → goal, the point at the
-    /// middle of the start–goal line, pushed off it by 1.5 × the largest radius (a solid's
-    /// bounding radius) plus clearance in this many directions evenly spaced around it
-    /// (default 8; 0 for none).
+    /// Detour candidates added to the flock's: start → one point → goal, the point on the
+    /// start–goal line at one of `detour_stations`, pushed off it by 1.5 × the largest radius
+    /// (a solid's bounding radius) plus clearance in this many directions evenly spaced around
+    /// it (default 16 per station; 0 for none).
     pub detours: usize,
+    /// Points along the start–goal line the detours leave from, evenly spaced: station `k` of
+    /// `n` at fraction `k / (n + 1)` (default 3: a quarter, half and three quarters of the
+    /// way; 1 is the middle only). Among solids, the shortest class can pass an obstacle
+    /// near either end on a side no middle detour leads to.
+    pub detour_stations: usize,
     /// Adds the straight start–goal line as a candidate (default true), always refined fully
     /// beside the `finalists`: its gradient stages push it out of the obstacles it crosses,
     /// into the class that threads closest to the line, the one a flock's few waypoints rarely
@@ -56,8 +61,9 @@ impl Default for SelectOptions {
             slack: 1.0,
             coarse_points: 12,
             coarse_evaluations: 300,
-            finalists: 3,
-            detours: 8,
+            finalists: 5,
+            detours: 16,
+            detour_stations: 3,
             straight_line: true,
             final_evaluations: 6_000,
         }
@@ -90,7 +96,7 @@ pub fn refine_candidates(
 ) -> Result<Refined, StopReason> {
     let mut evaluations = 0u64;
     let mut picked = pick_distinct(problem, candidates, select, &mut evaluations);
-    picked.extend(detours(problem, select.detours));
+    picked.extend(detours(problem, select.detours, select.detour_stations));
     let straight = select.straight_line.then_some(picked.len());
     if straight.is_some() {
         picked.push(vec![problem.start(), problem.goal()]);
@@ -146,10 +152,11 @@ pub fn refine_candidates(
     Ok(Refined { points, evaluations, candidates: picked.len() })
 }
 
-/// `count` polylines start → via → goal, `via` the middle of the start–goal line pushed off it
-/// by 1.5 × (largest radius or solid bounding radius + clearance) in `count` directions evenly
+/// `count` polylines start → via → goal per station, `via` the station's point of the
+/// start–goal line (station `k` of `stations` at fraction `k / (stations + 1)`) pushed off it by
+/// 1.5 × (largest radius or solid bounding radius + clearance) in `count` directions evenly
 /// spaced around it.
-fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
+fn detours(problem: &PointProblem, count: usize, stations: usize) -> Vec<Vec<P3>> {
     let (s, g) = (problem.start(), problem.goal());
     let d: P3 = [g[0] - s[0], g[1] - s[1], g[2] - s[2]];
     let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -170,14 +177,24 @@ fn detours(problem: &PointProblem, count: usize) -> Vec<Vec<P3>> {
     let v = v.map(|c| c / vn);
     let w = cross(&u, &v);
     let offset = 1.5 * (largest + problem.clearance());
-    (0..count)
-        .map(|k| {
+    // The middle station first, so that one station gives the middle detours alone.
+    let mut fractions: Vec<Real> = (1..=stations).map(|k| k as Real / (stations + 1) as Real).collect();
+    fractions.sort_by(|a, b| (a - 0.5).abs().total_cmp(&(b - 0.5).abs()));
+    let mut out = Vec::with_capacity(count * stations);
+    for f in fractions {
+        for k in 0..count {
             let phi = k as Real * std::f64::consts::TAU / count as Real;
-            let via: P3 = std::array::from_fn(|i| 0.5 * (s[i] + g[i]) + offset * (phi.cos() * v[i] + phi.sin() * w[i]));
-            vec![s, via, g]
-        })
-        .filter(|path| within_bounds(problem, path))
-        .collect()
+            let via: P3 = std::array::from_fn(|i| {
+                let on_line = if f == 0.5 { 0.5 * (s[i] + g[i]) } else { s[i] + f * (g[i] - s[i]) };
+                on_line + offset * (phi.cos() * v[i] + phi.sin() * w[i])
+            });
+            let path = vec![s, via, g];
+            if within_bounds(problem, &path) {
+                out.push(path);
+            }
+        }
+    }
+    out
 }
 
 /// True when every point of `path` lies in the problem's search box (1 µm of slack): a
