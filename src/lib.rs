@@ -7,7 +7,6 @@
 pub mod api;
 pub mod benchmark;
 pub mod cli;
-pub mod config;
 pub mod error_code;
 pub mod geometry;
 pub mod jobs;

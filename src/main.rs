@@ -5,5 +5,5 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    eyrie::cli::run(eyrie::config::Cli::parse())
+    eyrie::cli::run(eyrie::cli::Cli::parse())
 }

@@ -11,21 +11,43 @@ use eyrie::kinematics::ArmSpec;
 use serde_json::{Value, json};
 use support::{polylines, texts};
 
-/// A fresh folder for one test, under the system's temporary folder.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("eyrie-plots-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch folder");
-    dir
+/// A fresh folder for one test, under the system's temporary folder, removed when dropped.
+struct Scratch {
+    root: PathBuf,
+    figures: PathBuf,
+}
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let root = std::env::temp_dir().join(format!("eyrie-plots-cli-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).expect("scratch folder");
+        let figures = root.join("figures");
+        Self { root, figures }
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    /// The figures folder.
+    fn deref(&self) -> &std::path::Path {
+        &self.figures
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.root);
+    }
 }
 
 /// Runs `eyrie plan --request FILE --plots DIR/figures` on `request`; returns the folder of
-/// figures and the printed plan result.
-fn plan_with_plots(name: &str, request: &Value) -> (PathBuf, Value) {
-    let dir = scratch(name);
-    let file = dir.join("request.json");
+/// figures (removed when dropped) and the printed plan result.
+fn plan_with_plots(name: &str, request: &Value) -> (Scratch, Value) {
+    let dir = Scratch::new(name);
+    let file = dir.root.join("request.json");
     std::fs::write(&file, request.to_string()).expect("request written");
-    let figures = dir.join("figures");
+    let figures = dir.figures.clone();
     let out = Command::new(env!("CARGO_BIN_EXE_eyrie"))
         .arg("plan")
         .arg("--request")
@@ -37,7 +59,7 @@ fn plan_with_plots(name: &str, request: &Value) -> (PathBuf, Value) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "eyrie plan failed: {stderr}");
     let result: Value = serde_json::from_slice(&out.stdout).expect("the plan result is JSON");
-    (figures, result)
+    (dir, result)
 }
 
 /// The SVG text of `dir/name`, checked to parse as XML with an `<svg>` root.

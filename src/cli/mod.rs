@@ -1,5 +1,6 @@
-//! The command-line verbs, one file each.
+//! The command-line verbs, one file each, and their arguments ([`args`]).
 
+pub mod args;
 pub mod bench;
 pub mod fk;
 pub mod healthcheck;
@@ -11,7 +12,7 @@ pub mod workspace;
 
 use std::process::ExitCode;
 
-use crate::config::{Cli, Command};
+pub use args::{Cli, Command};
 
 /// Runs the verb and returns the process exit code.
 pub fn run(cli: Cli) -> ExitCode {

@@ -2,8 +2,6 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::cli;
-
 /// Eyrie: motion planning for 6-axis arms, as an HTTP service and on the command line.
 #[derive(Debug, Parser)]
 #[command(name = "eyrie", version, about)]
@@ -17,19 +15,19 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the HTTP service.
-    Serve(cli::serve::ServeArgs),
+    Serve(super::serve::ServeArgs),
     /// Check that a running service answers `/healthz` (for container health checks).
-    Healthcheck(cli::healthcheck::HealthcheckArgs),
+    Healthcheck(super::healthcheck::HealthcheckArgs),
     /// Forward kinematics: joint angles (rad) → flange/tool pose, printed as JSON.
-    Fk(cli::fk::FkArgs),
+    Fk(super::fk::FkArgs),
     /// Inverse kinematics: a pose → every joint solution, printed as JSON.
-    Ik(cli::ik::IkArgs),
+    Ik(super::ik::IkArgs),
     /// Monte Carlo workspace sweep, printed as JSON.
-    Workspace(cli::workspace::WorkspaceArgs),
+    Workspace(super::workspace::WorkspaceArgs),
     /// Plan one request (a file or `-` for stdin) and print the plan result as JSON.
-    Plan(cli::plan::PlanArgs),
+    Plan(super::plan::PlanArgs),
     /// Reproduce Table 2: every scenario × algorithm × run.
-    Bench(cli::bench::BenchArgs),
+    Bench(super::bench::BenchArgs),
     /// MotionBenchMaker: plan every valid problem of the family folders, print VAMP's table.
-    Mbm(cli::mbm::MbmArgs),
+    Mbm(super::mbm::MbmArgs),
 }
