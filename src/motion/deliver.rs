@@ -201,20 +201,12 @@ mod tests {
     use super::*;
     use crate::geometry::Sphere;
     use crate::motion::certificate::{MotionBound, certify_path};
+    use crate::motion::verify::tests::thin_arm_corner;
     use crate::motion::verify::verify_trajectory;
 
     #[test]
     fn a_blend_whose_arc_collides_is_skipped_and_the_delivery_still_verified() {
-        // Thin links, so a sphere near the tool meets only the tool's neighbourhood.
-        let arm = ArmSpec { link_radius: 1.0, ..ArmSpec::paper() };
-        let b = [0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
-        let at = |d0: Real, d1: Real| -> Vec<Real> {
-            let mut q = b.to_vec();
-            q[1] += d0;
-            q[2] += d1;
-            q
-        };
-        let path = vec![at(-1.2, 0.0), at(0.0, 0.0), at(0.0, 1.2)];
+        let (arm, path, _) = thin_arm_corner();
         let blended = BlendedPath::new(&path, DEFAULT_MAX_DEVIATION);
         let arc = blended.pieces().iter().find(|p| !p.is_line()).expect("the corner is blended");
         let mut jet = super::super::blend::Jet::default();

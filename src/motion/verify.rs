@@ -154,12 +154,28 @@ fn verify_limits(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::geometry::Sphere;
     use crate::motion::certificate::certify_path;
     use crate::motion::timing::time_path_blended;
     use std::f64::consts::FRAC_1_SQRT_2;
+
+    /// The paper arm with 1 mm links (a sphere near the tool meets only the tool's
+    /// neighbourhood), a right-angle joint-space corner path through `at(0, 0)`, and `at`: the
+    /// configuration moved by `(d0, d1)` rad on joints 2 and 3 from the corner.
+    pub(crate) fn thin_arm_corner() -> (ArmSpec, Vec<Vec<Real>>, impl Fn(Real, Real) -> Vec<Real>) {
+        let arm = ArmSpec { link_radius: 1.0, ..ArmSpec::paper() };
+        let b = [0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
+        let at = move |d0: Real, d1: Real| -> Vec<Real> {
+            let mut q = b.to_vec();
+            q[1] += d0;
+            q[2] += d1;
+            q
+        };
+        let path = vec![at(-1.2, 0.0), at(0.0, 0.0), at(0.0, 1.2)];
+        (arm, path, at)
+    }
 
     /// A right-angle corner in joint space, blended 0.4 rad, and spheres of growing radius at
     /// the tool point of a configuration just inside the corner: once the blend cuts through a
@@ -167,16 +183,7 @@ mod tests {
     /// the full check does, and it must pass whatever the full check passes.
     #[test]
     fn the_check_on_lines_still_catches_a_blend_through_an_obstacle() {
-        // Thin links, so a sphere near the tool meets only the tool's neighbourhood.
-        let arm = ArmSpec { link_radius: 1.0, ..ArmSpec::paper() };
-        let b = [0.0, -0.3, 0.6, 0.0, 1.0, 0.0];
-        let at = |d0: Real, d1: Real| -> Vec<Real> {
-            let mut q = b.to_vec();
-            q[1] += d0;
-            q[2] += d1;
-            q
-        };
-        let path = vec![at(-1.2, 0.0), at(0.0, 0.0), at(0.0, 1.2)];
+        let (arm, path, at) = thin_arm_corner();
         // The arc's midpoint: 0.4 rad from the corner along the bisector, 0.28 rad from the edges.
         let inside = at(-0.4 * FRAC_1_SQRT_2, 0.4 * FRAC_1_SQRT_2);
         let tool = CollisionModel::new(&arm, &[], 0.0).tool_point(&inside, &mut Vec::new());
