@@ -78,8 +78,11 @@ def free_port():
 
 
 def start_server(binary, port):
+    # A fresh server with the defaults: no token, store or limits inherited from the caller.
+    env = {k: v for k, v in os.environ.items() if not k.startswith("EYRIE_")}
     proc = subprocess.Popen(
         [binary, "serve", "--bind", f"127.0.0.1:{port}"],
+        env=env,
         stdout=subprocess.DEVNULL,
         stderr=open(os.environ.get("DOC_EXAMPLES_LOG", os.devnull), "w"),
     )
