@@ -11,12 +11,14 @@ Conventions (see docs/operations.md, "Documentation examples"):
   `# expect-text: <regex>` the block's output must match the regular expression.
 - A block runs with `bash -euo pipefail` from the repository root, so a failing command, an
   undefined variable or non-JSON piped into jq fails it.
-- No example, run or not, may name a path outside the repository.
+- No example, run or not, may name a path outside the repository, and every repository path a
+  document names (in backticks, or as a relative link) must exist.
 
 Environment: EYRIE_BIN (default target/release/eyrie), DOC_EXAMPLES_TIMEOUT (s per block,
 default 120), CI=true turns a missing tool into a failure instead of a skip.
 """
 
+import glob
 import json
 import os
 import re
@@ -58,6 +60,26 @@ def blocks(path):
             i += 1
         i += 1
         yield start, info, "\n".join(body)
+
+
+REPO_PATH = re.compile(r"`((?:src|tests|scripts|docs|benchmarks|benches|docker|openapi|scenarios|\.ci)/[^`\s]*)`")
+LINK = re.compile(r"\]\(([^)#\s]+)")
+
+
+def missing_paths(doc):
+    """Repository paths named in `doc` (in backticks, or as relative links) that do not exist."""
+    text = doc.read_text(encoding="utf-8")
+    missing = []
+    for m in REPO_PATH.finditer(text):
+        if not glob.glob(str(ROOT / m.group(1).rstrip("/"))):
+            missing.append(m.group(1))
+    for m in LINK.finditer(text):
+        target = m.group(1)
+        if re.match(r"^[a-z]+:", target):
+            continue
+        if not (doc.parent / target).exists():
+            missing.append(target)
+    return missing
 
 
 def last_json(text):
@@ -142,6 +164,8 @@ def main():
     examples, skipped, problems = [], 0, []
     for doc in documents():
         rel = doc.relative_to(ROOT)
+        for path in missing_paths(doc):
+            problems.append(f"{rel}: names {path}, which is not in the repository")
         for line, info, text in blocks(doc):
             if info[0] not in SHELLS:
                 continue
