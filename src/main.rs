@@ -1,9 +1,5 @@
 //! The `eyrie` binary: parse the command line and run the verb.
 
-use std::process::ExitCode;
-
-use clap::Parser;
-
-fn main() -> ExitCode {
-    eyrie::cli::run(eyrie::cli::Cli::parse())
+fn main() -> std::process::ExitCode {
+    eyrie::cli::main()
 }

@@ -1,4 +1,5 @@
-//! The `fk`, `ik` and `workspace` verbs print JSON, and fail with exit code 2 on bad input.
+//! The `fk`, `ik` and `workspace` verbs print JSON, and fail with exit code 2 and the API's
+//! error object on bad input.
 
 use std::process::Command;
 
@@ -12,22 +13,22 @@ fn eyrie(args: &[&str]) -> (i32, serde_json::Value, String) {
 fn fk_of_zero_is_the_known_pose() {
     let (code, json, _) = eyrie(&["fk", "--joints", "0,0,0,0,0,0"]);
     assert_eq!(code, 0);
-    let p = &json["flange"]["position"];
+    let p = &json["pose"]["position"];
     assert!((p[1].as_f64().unwrap_or(0.0) + 174.0).abs() < 1e-9 && (p[2].as_f64().unwrap_or(0.0) - 530.0).abs() < 1e-9);
 }
 
 #[test]
 fn ik_of_the_second_known_pose_finds_its_joints() {
     let (_, fk, _) = eyrie(&["fk", "--joints", "0.1,-0.5,1.0,0.3,1.2,-0.4"]);
-    let pos: Vec<String> = (0..3).map(|i| fk["flange"]["position"][i].to_string()).collect();
-    let quat: Vec<String> = (0..4).map(|i| fk["flange"]["quaternion"][i].to_string()).collect();
+    let pos: Vec<String> = (0..3).map(|i| fk["pose"]["position"][i].to_string()).collect();
+    let quat: Vec<String> = (0..4).map(|i| fk["pose"]["quaternion"][i].to_string()).collect();
     let (code, ik, _) = eyrie(&[
         "ik",
         "--position",
         &pos.join(","),
         "--quaternion",
         &quat.join(","),
-        "--seed",
+        "--seed-joints",
         "0,-0.4,1,0.3,1.2,-0.4",
     ]);
     assert_eq!(code, 0);
@@ -49,10 +50,10 @@ fn workspace_judges_the_paper_goal() {
 fn bad_input_exits_2_with_a_message() {
     let (code, _, err) = eyrie(&["fk", "--joints", "1,2"]);
     assert_eq!(code, 2);
-    assert!(err.contains("--joints"), "{err}");
+    assert!(err.contains(r#""field":"joints""#), "{err}");
     let (code, _, err) = eyrie(&["ik", "--position", "1,2,3", "--quaternion", "0,0,0,2"]);
     assert_eq!(code, 2);
-    assert!(err.contains("normalised"), "{err}");
+    assert!(err.contains("unit quaternion"), "{err}");
     let (code, _, _) = eyrie(&["workspace", "--samples", "0"]);
     assert_eq!(code, 2);
 }

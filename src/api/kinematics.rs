@@ -13,6 +13,7 @@ use super::error::ApiError;
 use super::json::ApiJson;
 use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::fk::Frame;
+use crate::kinematics::ik_numeric::NumericOptions;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
 use crate::kinematics::{
     ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep_until, tool_pose,
@@ -93,20 +94,34 @@ pub async fn fk(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<FkRequest>,
 ) -> Result<Json<FkResponse>, ApiError> {
-    let arm = match state.arms.resolve(request.arm) {
-        Some(ArmInput::Urdf(urdf)) => {
-            let robot = state.on_pool(move || urdf.build()).await?.map_err(invalid)?;
-            robot.validate_joints("joints", &request.joints).map_err(invalid)?;
-            let (frames, flange) = robot.chain.frames(&request.joints);
-            let frames = frames.iter().map(FramePose::from).collect();
-            return Ok(Json(FkResponse { pose: Pose::of(&flange.isometry()), frames }));
-        }
-        other => planning_arm(other.as_ref()).map_err(invalid)?,
+    let arm = state.arms.resolve(request.arm);
+    let joints = request.joints;
+    let answer = if matches!(arm, Some(ArmInput::Urdf(_))) {
+        // Building a URDF robot (meshes, hulls) is real work: it goes to the pool.
+        state.on_pool(move || fk_answer(arm.as_ref(), &joints)).await?
+    } else {
+        fk_answer(arm.as_ref(), &joints)
     };
-    arm.validate_joints("joints", &request.joints).map_err(invalid)?;
-    let pose = Pose::of(&tool_pose(&arm, &request.joints));
-    let frames = joint_frames(&arm, &request.joints).iter().map(FramePose::from).collect();
-    Ok(Json(FkResponse { pose, frames }))
+    answer.map(Json)
+}
+
+/// The answer of `POST /v1/kinematics/fk` for an arm whose registered names are resolved
+/// (`eyrie fk` prints the same).
+pub fn fk_answer(arm: Option<&ArmInput>, joints: &[Real]) -> Result<FkResponse, ApiError> {
+    let arm = match arm {
+        Some(ArmInput::Urdf(urdf)) => {
+            let robot = urdf.build().map_err(invalid)?;
+            robot.validate_joints("joints", joints).map_err(invalid)?;
+            let (frames, flange) = robot.chain.frames(joints);
+            let frames = frames.iter().map(FramePose::from).collect();
+            return Ok(FkResponse { pose: Pose::of(&flange.isometry()), frames });
+        }
+        other => planning_arm(other).map_err(invalid)?,
+    };
+    arm.validate_joints("joints", joints).map_err(invalid)?;
+    let pose = Pose::of(&tool_pose(&arm, joints));
+    let frames = joint_frames(&arm, joints).iter().map(FramePose::from).collect();
+    Ok(FkResponse { pose, frames })
 }
 
 /// A target pose: position and one of rotation or quaternion.
@@ -208,34 +223,58 @@ pub async fn ik(
     ApiJson(request): ApiJson<IkRequest>,
 ) -> Result<Json<IkResult>, ApiError> {
     let target = request.pose.isometry()?;
-    let (seed, method, variants) = (request.seed, request.method, request.variants);
-    let arm = match state.arms.resolve(request.arm) {
-        Some(ArmInput::Urdf(urdf)) => {
-            let result = state
-                .on_pool(move || {
-                    let robot = urdf.build()?;
-                    crate::kinematics::ik_robot::solve_robot(&robot, &target, seed.as_deref(), method)
-                })
-                .await?;
-            return ik_answer(result.map_err(invalid)?);
-        }
-        other => planning_arm(other.as_ref()).map_err(invalid)?,
-    };
+    let arm = state.arms.resolve(request.arm);
     // The closed form takes microseconds (at most 512 variants): it answers at once instead of
-    // queueing behind long plans; only the numeric search goes to the pool.
-    let closed_form = method_is_closed_form(method) && crate::kinematics::ik_analytic::AnalyticIk::new(&arm).is_ok();
-    let solve = move || {
-        let mut result = crate::kinematics::solve(&arm, &target, seed.as_deref(), method)?;
-        if variants == crate::kinematics::ik::IkVariants::All {
-            crate::kinematics::ik::expand_variants(&mut result, &arm, seed.as_deref());
+    // queueing behind long plans; only URDF robots and the numeric search go to the pool.
+    let closed_form = match &arm {
+        Some(ArmInput::Urdf(_)) => false,
+        other => {
+            let dh = planning_arm(other.as_ref()).map_err(invalid)?;
+            method_is_closed_form(request.method) && crate::kinematics::ik_analytic::AnalyticIk::new(&dh).is_ok()
         }
-        Ok::<_, crate::kinematics::KinematicsError>(result)
     };
-    let result = if closed_form { solve() } else { state.on_pool(solve).await? };
-    ik_answer(result.map_err(invalid)?)
+    let ask = IkAsk { seed: request.seed, method: request.method, variants: request.variants };
+    let solve = move || ik_answer(arm.as_ref(), &target, &ask, &NumericOptions::default());
+    let answer = if closed_form { solve() } else { state.on_pool(solve).await? };
+    answer.map(Json)
 }
 
-fn ik_answer(result: IkResult) -> Result<Json<IkResult>, ApiError> {
+/// What an IK request asks besides the arm and the pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkAsk {
+    /// Joint angles (rad) that order the solutions and start the numeric search.
+    pub seed: Option<Vec<Real>>,
+    /// The solver.
+    pub method: IkMethod,
+    /// Nearest variant per branch, or every variant.
+    pub variants: crate::kinematics::ik::IkVariants,
+}
+
+/// The answer of `POST /v1/kinematics/ik` for an arm whose registered names are resolved, with
+/// the numeric solver's options (the API uses the defaults); `eyrie ik` prints the same. A pose
+/// without a solution is `NO_IK_SOLUTION`.
+pub fn ik_answer(
+    arm: Option<&ArmInput>,
+    target: &Iso3,
+    ask: &IkAsk,
+    numeric: &NumericOptions,
+) -> Result<IkResult, ApiError> {
+    let seed = ask.seed.as_deref();
+    let result = match arm {
+        Some(ArmInput::Urdf(urdf)) => urdf
+            .build()
+            .and_then(|robot| crate::kinematics::ik_robot::solve_robot(&robot, target, seed, ask.method))
+            .map_err(invalid)?,
+        other => {
+            let arm = planning_arm(other).map_err(invalid)?;
+            let mut result =
+                crate::kinematics::ik::solve_with(&arm, target, seed, ask.method, numeric).map_err(invalid)?;
+            if ask.variants == crate::kinematics::ik::IkVariants::All {
+                crate::kinematics::ik::expand_variants(&mut result, &arm, seed);
+            }
+            result
+        }
+    };
     if let (true, Some(why)) = (result.solutions.is_empty(), &result.unreachable) {
         return Err(ApiError::from(PlanError::NoIkSolution {
             endpoint: "pose",
@@ -243,7 +282,7 @@ fn ik_answer(result: IkResult) -> Result<Json<IkResult>, ApiError> {
             details: serde_json::json!({ "reason": why.code, "numbers": why.details }),
         }));
     }
-    Ok(Json(result))
+    Ok(result)
 }
 
 /// A workspace sweep request.
@@ -276,18 +315,25 @@ pub async fn workspace(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<WorkspaceRequest>,
 ) -> Result<Json<WorkspaceReport>, ApiError> {
-    let arm = request.arm.unwrap_or_default();
+    let arm = workspace_arm(&request)?;
+    let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
+    let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
+    // `None` means the flag was raised: the deadline passed (or the client left) first.
+    let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
+    report.map_err(invalid)?.map(Json).ok_or_else(|| ApiError::timed_out(deadline_ms))
+}
+
+/// The arm of a workspace request (the paper's when absent), validated with the request's
+/// point; `eyrie workspace` checks the same.
+pub fn workspace_arm(request: &WorkspaceRequest) -> Result<ArmSpec, ApiError> {
+    let arm = request.arm.clone().unwrap_or_default();
     arm.validate("arm").map_err(invalid)?;
     if let Some(p) = request.point
         && let Some(k) = (0..3).find(|&k| !p[k].is_finite() || p[k].abs() > MAX_COORDINATE_MM)
     {
         return Err(ApiError::invalid(format!("point[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
     }
-    let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
-    let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
-    // `None` means the flag was raised: the deadline passed (or the client left) first.
-    let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
-    report.map_err(invalid)?.map(Json).ok_or_else(|| ApiError::timed_out(deadline_ms))
+    Ok(arm)
 }
 
 /// `POST /v1/kinematics/{fk,ik,workspace}`.

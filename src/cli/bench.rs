@@ -96,12 +96,12 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     bar.finish_and_clear();
     let report = match report {
         Ok(report) => report,
-        Err(e) => return super::fail(&e.to_string()),
+        Err(e) => return super::CliError::from(e).report(),
     };
     if let Some(dir) = &args.plots {
         match crate::plots::write_bench_plots(dir, &report) {
             Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
-            Err(e) => return super::fail(&e.to_string()),
+            Err(e) => return super::CliError::invalid("plots", e.to_string()).report(),
         }
     }
     match args.format {
@@ -109,7 +109,10 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         BenchFormat::Csv => super::print_text(report.to_csv().trim_end()),
         BenchFormat::Json => match report.rows_json() {
             Ok(json) => super::print_text(&json),
-            Err(e) => super::fail(&format!("could not encode the table: {e}")),
+            Err(e) => {
+                super::CliError::new(crate::error_code::ErrorCode::Internal, format!("could not encode the table: {e}"))
+                    .report()
+            }
         },
     }
 }

@@ -1,11 +1,15 @@
 //! `eyrie healthcheck`: one blocking HTTP/1.1 `GET` of the service's health endpoint, for
 //! container health checks in images that have no curl. Exit 0 when the answer is `200`, 1
-//! otherwise (refused, timed out, another status).
+//! otherwise (refused, timed out, another status), with the API's error object on stderr
+//! (`OVERLOADED`: the service is not available).
 
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
 use std::process::ExitCode;
 use std::time::Duration;
+
+use super::error::CliError;
+use crate::error_code::ErrorCode;
 
 /// The address `eyrie serve` binds by default, and so the one checked when nothing is set.
 const DEFAULT_BIND: &str = "127.0.0.1:8080";
@@ -35,10 +39,8 @@ pub fn run(args: &HealthcheckArgs) -> ExitCode {
     let timeout = Duration::from_millis(args.timeout_ms.max(1));
     match check(&url, timeout) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(reason) => {
-            eprintln!("eyrie healthcheck: {url}: {reason}");
-            ExitCode::from(1)
-        }
+        // Exit 1, not 2: container runtimes read 1 as "unhealthy" (2 is reserved).
+        Err(reason) => CliError::new(ErrorCode::Overloaded, format!("{url}: {reason}")).with_exit(1).report(),
     }
 }
 

@@ -1,14 +1,18 @@
-//! `eyrie ik`: a tool pose → every joint solution, as JSON (`IkResult`). An unreachable pose is
-//! an answer (exit 0, `unreachable` set); a malformed argument is an error (exit 2).
+//! `eyrie ik`: a tool pose → every joint solution, printed as the JSON `POST /v1/kinematics/ik`
+//! answers for the same request (`IkResult`). A pose out of reach is the API's
+//! `NO_IK_SOLUTION` error, on stderr with a non-zero exit status.
 
 use std::process::ExitCode;
 
-use super::fk::{ArmArg, parse_numbers};
-use crate::kinematics::ik::{IkMethod, solve_with};
+use super::arm::ArmArg;
+use super::error::CliError;
+use super::fk::parse_numbers;
+use crate::api::kinematics::{IkAsk, PoseInput, ik_answer};
+use crate::kinematics::IkResult;
+use crate::kinematics::ik::{IkMethod, IkVariants};
 use crate::kinematics::ik_numeric::NumericOptions;
-use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
 
-/// Arguments of `eyrie ik`.
+/// Arguments of `eyrie ik` (the fields of the API's `IkRequest`, plus the random seed).
 #[derive(Debug, clap::Args)]
 pub struct IkArgs {
     /// Tool position (mm), `x,y,z`.
@@ -20,57 +24,67 @@ pub struct IkArgs {
     /// Tool orientation as a rotation matrix, 9 numbers row by row.
     #[arg(long, allow_hyphen_values = true)]
     pub rotation: Option<String>,
-    /// Seed configuration (rad), one per joint: orders solutions, fixes θ6 at the wrist
-    /// singularity, starts the numerical search.
-    #[arg(long, allow_hyphen_values = true)]
-    pub seed: Option<String>,
+    /// Joint angles (rad), one per joint, that order the solutions (nearest first), fix θ6 at
+    /// the wrist singularity and start the numeric search: the API's IK `seed` field.
+    #[arg(long, allow_hyphen_values = true, value_name = "JOINTS")]
+    pub seed_joints: Option<String>,
     /// `auto` (closed form for UR-type arms), `analytic` or `numeric`.
     #[arg(long, default_value = "auto")]
     pub method: String,
-    /// Seed of the numerical solver's random restarts.
-    #[arg(long, default_value_t = 0)]
-    pub rng_seed: u64,
+    /// `nearest`: per branch, the `±2π` variant nearest the seed joints; `all`: every variant
+    /// inside the joint limits, nearest first (at most 512).
+    #[arg(long, default_value = "nearest")]
+    pub variants: String,
+    /// Random seed of the numeric search's restarts (the API uses 0).
+    #[arg(long, alias = "rng-seed", default_value_t = 0, value_parser = parse_random_seed)]
+    pub seed: u64,
+    /// The arm (`--arm`, `--srdf`, `--group`).
     #[command(flatten)]
-    arm: ArmArg,
+    pub arm: ArmArg,
+}
+
+/// `--seed` is the random seed, as in every verb; joint angles there get a pointer to
+/// `--seed-joints`.
+fn parse_random_seed(text: &str) -> Result<u64, String> {
+    text.trim().parse::<u64>().map_err(|_| {
+        if text.contains(',') {
+            "--seed is the random seed (an integer); give seed joint angles with --seed-joints".to_owned()
+        } else {
+            format!("'{text}' is not a random seed (an integer from 0 to {})", u64::MAX)
+        }
+    })
 }
 
 /// Runs `eyrie ik`.
 pub fn run(args: &IkArgs) -> ExitCode {
     match output(args) {
         Ok(out) => super::print_json(&out),
-        Err(message) => super::fail(&message),
+        Err(e) => e.report(),
     }
 }
 
-fn output(args: &IkArgs) -> Result<crate::kinematics::IkResult, String> {
-    let arm = args.arm.load()?;
+/// A name of a serde enum (`auto`, `all`, …) parsed as the API parses it.
+fn parse_choice<T: serde::de::DeserializeOwned>(flag: &str, text: &str, known: &str) -> Result<T, CliError> {
+    serde_json::from_value(serde_json::Value::String(text.to_owned()))
+        .map_err(|_| CliError::invalid(flag, format!("--{flag}: '{text}' is not one of {known}")))
+}
+
+fn output(args: &IkArgs) -> Result<IkResult, CliError> {
+    let arm = args.arm.input()?;
     let p = parse_numbers("position", &args.position, 3)?;
-    let rotation = orientation(args)?;
-    let target = Iso3::from_parts(Vec3::new(p[0], p[1], p[2]).into(), rotation);
-    let seed = args.seed.as_deref().map(|s| parse_numbers("seed", s, arm.dof())).transpose()?;
-    let method: IkMethod = serde_json::from_value(serde_json::Value::String(args.method.clone()))
-        .map_err(|_| format!("--method: '{}' is not one of auto, analytic, numeric", args.method))?;
-    let options = NumericOptions { rng_seed: args.rng_seed, ..NumericOptions::default() };
-    solve_with(&arm, &target, seed.as_deref(), method, &options).map_err(|e| e.to_string())
-}
-
-fn orientation(args: &IkArgs) -> Result<UnitQuat, String> {
-    if let Some(text) = &args.quaternion {
-        let q = parse_numbers("quaternion", text, 4)?;
-        let norm = q.iter().map(|c| c * c).sum::<Real>().sqrt();
-        if (norm - 1.0).abs() > 1e-6 {
-            return Err(format!("--quaternion: must be normalised (|q| = 1 within 1e-6), got |q| = {norm}"));
-        }
-        return Ok(UnitQuat::new_normalize(nalgebra::Quaternion::new(q[3], q[0], q[1], q[2])));
-    }
-    let Some(text) = &args.rotation else {
-        return Err("give the orientation with --quaternion x,y,z,w or --rotation r11,...,r33".to_owned());
+    let quaternion = args.quaternion.as_deref().map(|q| parse_numbers("quaternion", q, 4)).transpose()?;
+    let rotation = args.rotation.as_deref().map(|r| parse_numbers("rotation", r, 9)).transpose()?;
+    let pose = PoseInput {
+        position: [p[0], p[1], p[2]],
+        quaternion: quaternion.map(|q| [q[0], q[1], q[2], q[3]]),
+        rotation: rotation.map(|r| [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]]),
     };
-    let r = parse_numbers("rotation", text, 9)?;
-    let m = Mat3::from_row_slice(&r);
-    let off = (m.transpose() * m - Mat3::identity()).abs().max();
-    if off > 1e-6 || m.determinant() < 0.0 {
-        return Err(format!("--rotation: not a rotation matrix (|RᵀR − I| = {off:.2e}, det = {:.6})", m.determinant()));
-    }
-    Ok(UnitQuat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m)))
+    let target = pose.isometry()?;
+    let ask = IkAsk {
+        seed: args.seed_joints.as_deref().map(|s| parse_numbers("seed-joints", s, 0)).transpose()?,
+        method: parse_choice::<IkMethod>("method", &args.method, "auto, analytic, numeric")?,
+        variants: parse_choice::<IkVariants>("variants", &args.variants, "nearest, all")?,
+    };
+    let numeric = NumericOptions { rng_seed: args.seed, ..NumericOptions::default() };
+    Ok(ik_answer(arm.as_ref(), &target, &ask, &numeric)?)
 }

@@ -1,7 +1,9 @@
 //! The command-line verbs, one file each, and their arguments ([`args`]).
 
 pub mod args;
+pub mod arm;
 pub mod bench;
+pub mod error;
 pub mod fk;
 pub mod healthcheck;
 pub mod ik;
@@ -12,7 +14,20 @@ pub mod workspace;
 
 use std::process::ExitCode;
 
+use crate::error_code::ErrorCode;
+
 pub use args::{Cli, Command};
+pub use error::CliError;
+
+/// Parses the command line and runs the verb; a usage error is the API's error object on
+/// stderr with exit status 2, like every other failure.
+pub fn main() -> ExitCode {
+    use clap::Parser;
+    match Cli::try_parse() {
+        Ok(cli) => run(cli),
+        Err(e) => error::usage(&e),
+    }
+}
 
 /// Runs the verb and returns the process exit code.
 pub fn run(cli: Cli) -> ExitCode {
@@ -32,7 +47,7 @@ pub fn run(cli: Cli) -> ExitCode {
 pub fn print_json<T: serde::Serialize>(value: &T) -> ExitCode {
     match serde_json::to_string_pretty(value) {
         Ok(s) => print_text(&s),
-        Err(e) => fail(&format!("could not encode the result: {e}")),
+        Err(e) => CliError::new(ErrorCode::Internal, format!("could not encode the result: {e}")).report(),
     }
 }
 
@@ -43,12 +58,6 @@ pub fn print_text(text: &str) -> ExitCode {
     match writeln!(out, "{text}").and_then(|()| out.flush()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => fail(&format!("could not write the result: {e}")),
+        Err(e) => CliError::new(ErrorCode::Internal, format!("could not write the result: {e}")).report(),
     }
-}
-
-/// Prints an error on stderr and returns exit code 2.
-pub fn fail(message: &str) -> ExitCode {
-    eprintln!("eyrie: {message}");
-    ExitCode::from(2)
 }

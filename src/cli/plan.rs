@@ -1,25 +1,26 @@
-//! `eyrie plan --request FILE` (or `-` for stdin): plans one request and prints the plan
-//! result JSON, the same document the API returns. Errors go to stderr as
-//! `{"error": {code, message, field, details}}` with exit code 2. With `--plots DIR` it also
-//! writes the figures `/v1/jobs/{id}/plots/*.svg` serves: `convergence.svg`, `path.svg` and,
-//! when the plan has a trajectory, `joints.svg` (a figure that cannot be written: `eyrie: …` on
-//! stderr, exit code 2). With `--trajectory-csv FILE` it writes the trajectory as the CSV
-//! `/v1/jobs/{id}/trajectory.csv` serves.
+//! `eyrie plan FILE` (or `-` for stdin; `--request FILE` works too): plans one request (the body
+//! of `POST /v1/plan`) and prints the plan result JSON, the same document the API returns.
+//! With `--plots DIR` it also writes the figures `/v1/jobs/{id}/plots/*.svg` serves:
+//! `convergence.svg`, `path.svg` and, when the plan has a trajectory, `joints.svg`. With
+//! `--trajectory-csv FILE` it writes the trajectory as the CSV `/v1/jobs/{id}/trajectory.csv`
+//! serves. Every failure is the API's error object on stderr, exit status 2.
 
 use std::io::Read;
 use std::process::ExitCode;
 
-use serde_json::json;
-
+use super::error::CliError;
 use crate::plan::{PlanError, PlanRequest, execute};
 use crate::planning::RunControl;
 
 /// Arguments of `eyrie plan`.
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// The plan request JSON: a file path, or `-` for stdin.
-    #[arg(long, short = 'r')]
-    pub request: String,
+    /// The plan request JSON (the body of `POST /v1/plan`): a file path, or `-` for stdin.
+    #[arg(value_name = "REQUEST", required_unless_present = "request", conflicts_with = "request")]
+    pub file: Option<String>,
+    /// The same as the positional REQUEST: a file path, or `-` for stdin.
+    #[arg(long, short = 'r', value_name = "REQUEST")]
+    pub request: Option<String>,
     /// Also write the plan's figures (`convergence.svg`, `path.svg`, `joints.svg` when there is
     /// a trajectory) into this folder, created when missing.
     #[arg(long, value_name = "DIR")]
@@ -28,18 +29,6 @@ pub struct PlanArgs {
     /// joint, one row per sample) into this file.
     #[arg(long, value_name = "FILE")]
     pub trajectory_csv: Option<std::path::PathBuf>,
-}
-
-/// Prints `error` as the API's error document on stderr and returns exit code 2.
-fn fail(error: &PlanError) -> ExitCode {
-    let doc = json!({ "error": {
-        "code": error.code().as_str(),
-        "message": error.to_string(),
-        "field": error.field(),
-        "details": error.details(),
-    }});
-    eprintln!("{doc}");
-    ExitCode::from(2)
 }
 
 fn read_request(source: &str) -> Result<PlanRequest, PlanError> {
@@ -55,32 +44,29 @@ fn read_request(source: &str) -> Result<PlanRequest, PlanError> {
 
 /// Runs `eyrie plan`.
 pub fn run(args: &PlanArgs) -> ExitCode {
-    let request = match read_request(&args.request) {
-        Ok(request) => request,
-        Err(e) => return fail(&e),
-    };
-    let result = match execute(&request, &mut RunControl::none()) {
-        Ok(result) => result,
-        Err(e) => return fail(&e),
-    };
+    match output(args) {
+        Ok(code) => code,
+        Err(e) => e.report(),
+    }
+}
+
+fn output(args: &PlanArgs) -> Result<ExitCode, CliError> {
+    let source = args.file.as_deref().or(args.request.as_deref()).unwrap_or("-");
+    let request = read_request(source)?;
+    let result = execute(&request, &mut RunControl::none())?;
     if let Some(dir) = &args.plots {
-        match crate::plots::write_plan_plots(
-            dir,
-            &result,
-            request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh).as_ref(),
-        ) {
-            Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
-            Err(e) => return super::fail(&e.to_string()),
-        }
+        let arm = request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh);
+        let files = crate::plots::write_plan_plots(dir, &result, arm.as_ref())
+            .map_err(|e| CliError::invalid("plots", e.to_string()))?;
+        files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display()));
     }
     if let Some(file) = &args.trajectory_csv {
         let Some(trajectory) = &result.trajectory else {
-            return super::fail("the plan has no trajectory, so no CSV was written");
+            return Err(CliError::invalid("trajectory_csv", "the plan has no trajectory, so no CSV was written"));
         };
-        if let Err(e) = std::fs::write(file, crate::motion::export::to_csv(trajectory)) {
-            return super::fail(&format!("{}: {e}", file.display()));
-        }
+        std::fs::write(file, crate::motion::export::to_csv(trajectory))
+            .map_err(|e| CliError::invalid("trajectory_csv", format!("{}: {e}", file.display())))?;
         eprintln!("eyrie: wrote {}", file.display());
     }
-    super::print_json(&result)
+    Ok(super::print_json(&result))
 }

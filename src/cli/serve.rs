@@ -9,12 +9,14 @@ use std::time::Duration;
 use clap::ValueEnum;
 use tracing_subscriber::EnvFilter;
 
+use super::error::{CliError, from_flag_message};
 use crate::api::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
 use crate::api::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
     DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
 };
 use crate::api::{AppState, ServiceConfig, app, openapi};
+use crate::error_code::ErrorCode;
 use crate::jobs::JobBackend;
 use crate::jobs::redis::settings::default_replica_id;
 use crate::jobs::redis::{RedisJobs, RedisSettings};
@@ -177,9 +179,12 @@ impl ServeArgs {
     }
 }
 
+/// Logs go to stderr, coloured only when it is a terminal and the format is text.
 fn init_tracing(format: LogFormat) {
+    use std::io::IsTerminal;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
-    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr);
+    let ansi = format == LogFormat::Text && std::io::stderr().is_terminal();
+    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_ansi(ansi);
     // A second initialisation (tests) is harmless; ignore it.
     let _ = match format {
         LogFormat::Text => builder.try_init(),
@@ -306,6 +311,18 @@ async fn serve(args: ServeArgs) -> Result<Stopped, String> {
     Ok(stopped)
 }
 
+/// A start-up failure: a refused flag (`--queue must …`) or an unusable address names its
+/// field; anything else (the runtime, the Redis connection) is `INTERNAL` with its reason.
+fn startup_error(message: &str) -> CliError {
+    if message.starts_with("--") {
+        return from_flag_message(message);
+    }
+    if message.starts_with("cannot bind") {
+        return CliError::invalid("bind", message);
+    }
+    CliError::new(ErrorCode::Internal, message)
+}
+
 /// Runs `eyrie serve`.
 #[allow(clippy::needless_pass_by_value)]
 pub fn run(args: ServeArgs) -> ExitCode {
@@ -316,7 +333,9 @@ pub fn run(args: ServeArgs) -> ExitCode {
     init_tracing(args.log_format);
     let runtime = match tokio::runtime::Builder::new_multi_thread().enable_all().thread_name("eyrie-http").build() {
         Ok(rt) => rt,
-        Err(e) => return super::fail(&format!("cannot start the async runtime: {e}")),
+        Err(e) => {
+            return CliError::new(ErrorCode::Internal, format!("cannot start the async runtime: {e}")).report();
+        }
     };
     let outcome = runtime.block_on(serve(args));
     // Worker threads still busy (a forced stop) are not waited for.
@@ -324,13 +343,13 @@ pub fn run(args: ServeArgs) -> ExitCode {
     match outcome {
         Ok(Stopped::Clean) => ExitCode::SUCCESS,
         Ok(Stopped::Cancelled) => {
-            eprintln!("eyrie: work was cancelled at shutdown (grace period over)");
-            ExitCode::from(EXIT_CANCELLED)
+            CliError::new(ErrorCode::Cancelled, "work was cancelled at shutdown (grace period over)")
+                .with_exit(EXIT_CANCELLED)
+                .report()
         }
         Ok(Stopped::Forced) => {
-            eprintln!("eyrie: second signal; stopped at once");
-            ExitCode::from(EXIT_FORCED)
+            CliError::new(ErrorCode::Cancelled, "second signal; stopped at once").with_exit(EXIT_FORCED).report()
         }
-        Err(e) => super::fail(&e),
+        Err(e) => startup_error(&e).report(),
     }
 }
