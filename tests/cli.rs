@@ -130,6 +130,10 @@ fn fk_prints_the_api_answer_for_every_form_of_arm() {
         (vec!["--arm", "ur10e"], json!("ur10e")),
         (vec!["--arm", dh_file.path()], serde_json::to_value(&ur5e).expect("encodes")),
         (["--arm"].into_iter().chain(URDF_FLAGS).collect(), ur5_urdf_arm()),
+        (
+            vec!["--arm", URDF_FLAGS[0], "--tip-link", "tool0"],
+            json!({ "urdf": ur5_urdf_arm()["urdf"], "tip_link": "tool0" }),
+        ),
     ];
     for (flags, arm) in cases {
         let mut args = vec!["fk", "--joints", &joints];
