@@ -4,13 +4,13 @@
 //! alone: one configuration's clearance query and one edge's certificate in the shelf scene.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use eyrie::collision::certificate::{MotionBound, Scratch, certify_edge};
+use eyrie::collision::model::{Clearances, CollisionModel};
 use eyrie::geometry::Obstacle;
 use eyrie::geometry::solids::Split;
 use eyrie::kinematics::{ArmInput, ArmSpec, ToolTransform, builtin};
-use eyrie::motion::certificate::{MotionBound, Scratch, certify_edge};
-use eyrie::motion::collision::{Clearances, CollisionModel};
-use eyrie::plan::{PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{PlanRequest, execute};
 use serde_json::{Value, json};
 
 const FIXTURE: &str = include_str!("../tests/fixtures/narrow_passages.json");

@@ -10,12 +10,12 @@ mod robot_support;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use eyrie::collision::certificate::{MotionBound, Scratch, certify_edge, certify_path};
+use eyrie::collision::model::{Clearances, CollisionModel};
+use eyrie::collision::polyline::certify_polyline;
 use eyrie::kinematics::{ArmInput, UrdfArm};
-use eyrie::motion::certificate::{MotionBound, Scratch, certify_edge, certify_path};
-use eyrie::motion::collision::{Clearances, CollisionModel};
-use eyrie::motion::polyline_certificate::certify_polyline;
-use eyrie::plan::validate::validate;
-use eyrie::plan::{Endpoint, PlanRequest};
+use eyrie::pipeline::validate::validate;
+use eyrie::pipeline::{Endpoint, PlanRequest};
 use robot_support::mbm::{read, request};
 use robot_support::yaml;
 

@@ -10,8 +10,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eyrie::api::{AppState, ServiceConfig};
-use eyrie::plan::PlanRequest;
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::PlanRequest;
 use serde_json::{Value, json};
 
 fn paper_request() -> Value {
@@ -36,7 +36,7 @@ fn single_run_seconds(request: &PlanRequest, runs: usize) -> f64 {
     let mut times: Vec<f64> = (0..runs)
         .map(|_| {
             let t = Instant::now();
-            let result = eyrie::plan::execute::execute(request, &mut RunControl::none());
+            let result = eyrie::pipeline::execute::execute(request, &mut RunControl::none());
             black_box(result.is_ok());
             t.elapsed().as_secs_f64()
         })
@@ -83,7 +83,7 @@ fn http_throughput(c: &mut Criterion) {
     let mut group = c.benchmark_group("http");
     group.sample_size(10).measurement_time(Duration::from_secs(10));
     group.bench_function("single_run_in_process", |b| {
-        b.iter(|| eyrie::plan::execute::execute(black_box(&request), &mut RunControl::none()).is_ok())
+        b.iter(|| eyrie::pipeline::execute::execute(black_box(&request), &mut RunControl::none()).is_ok())
     });
     group.bench_function(format!("plan_batch_of_{}_over_http", 4 * workers), |b| {
         b.iter(|| rt.block_on(throughput(&client, &base, 4 * workers, 2 * workers)))
@@ -149,10 +149,10 @@ fn cheap_calls_under_load(c: &mut Criterion) {
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.expect("a free port");
         let base = format!("http://{}", listener.local_addr().expect("bound"));
         let state = AppState::new(ServiceConfig { workers, queue: 64, ..ServiceConfig::default() });
-        let server = eyrie::api::server::spawn(
+        let server = eyrie::api::http::server::spawn(
             listener,
             eyrie::app(state.clone()),
-            eyrie::api::server::ConnectionLimits::default(),
+            eyrie::api::http::server::ConnectionLimits::default(),
             state.metrics.clone(),
         );
         std::mem::forget(server);

@@ -4,11 +4,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use eyrie::kinematics::fk::{DhChain, flange_frame};
+use eyrie::kinematics::ik::analytic::AnalyticIk;
+use eyrie::kinematics::ik::joint_wrap::mid_range;
+use eyrie::kinematics::ik::numeric::{NumericIk, NumericOptions};
 use eyrie::kinematics::ik::{IkMethod, solve};
-use eyrie::kinematics::ik_analytic::AnalyticIk;
-use eyrie::kinematics::ik_numeric::{NumericIk, NumericOptions};
-use eyrie::kinematics::joint_wrap::mid_range;
+use eyrie::kinematics::robot::fk::{DhChain, flange_frame};
 use eyrie::kinematics::workspace::{DEFAULT_WORKSPACE_SAMPLES, sweep};
 use eyrie::kinematics::{ArmSpec, tool_pose};
 use eyrie::math::Iso3;

@@ -2,8 +2,8 @@
 //! the whole `plan::execute` call, trajectory and verification included.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use eyrie::plan::{PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{PlanRequest, execute};
 
 fn arm_scenarios(c: &mut Criterion) {
     let mut group = c.benchmark_group("arm_plan");

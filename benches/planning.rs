@@ -7,13 +7,13 @@ use rand::{RngExt, SeedableRng};
 use std::hint::black_box;
 
 use eyrie::geometry::Sphere;
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Objective, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Objective, Optimizer, PointProblem, RunControl};
 use eyrie::scenarios;
 
 fn four() -> PointProblem {
     let s = scenarios::find("paper/four").expect("paper/four exists");
-    let p = |e: &eyrie::plan::Endpoint| e.position.expect("paper scenarios give positions");
+    let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("paper scenarios give positions");
     PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, 3)
 }
 

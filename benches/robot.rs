@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use eyrie::kinematics::robot_urdf::{UrdfInput, build};
+use eyrie::kinematics::robot::from_urdf::{UrdfInput, build};
 use eyrie::kinematics::{ArmSpec, KinematicChain, RobotModel};
 
 const Q: [f64; 6] = [0.4, -0.9, 1.1, 0.5, 0.8, -1.3];

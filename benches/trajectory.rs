@@ -2,7 +2,7 @@
 //! 4-waypoint path, timed and sampled every 2 ms (UR e-Series `servoj`), and the CSV export.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use eyrie::motion::export::to_csv;
+use eyrie::motion::delivery::export::to_csv;
 use eyrie::motion::timing::time_path_jerk;
 
 fn names() -> Vec<String> {

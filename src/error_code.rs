@@ -70,14 +70,14 @@ impl ErrorCode {
 pub struct ErrorDetail {
     /// Machine-readable code.
     pub code: ErrorCode,
-    /// What went wrong, for humans; a long quoted input is cut (`jobs::bounded_text`).
-    #[serde(serialize_with = "crate::jobs::bounded_text::serialize")]
+    /// What went wrong, for humans; a long quoted input is cut (`crate::bounded_text`).
+    #[serde(serialize_with = "crate::bounded_text::serialize")]
     pub message: String,
     /// JSON path of the request field at fault, e.g. `obstacles[2].radius`.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        serialize_with = "crate::jobs::bounded_text::serialize_option"
+        serialize_with = "crate::bounded_text::serialize_option"
     )]
     pub field: Option<String>,
     /// Machine-readable numbers about the failure.

@@ -40,3 +40,7 @@ pub const MIN_JOINT_ACCELERATION: f64 = 1e-6;
 pub const MAX_TRIANGLES: usize = 100_000;
 /// Most problems in one MotionBenchMaker run (`POST /v1/benchmarks` with `problems`).
 pub const MAX_MBM_PROBLEMS: usize = 1_000;
+/// Largest request head (request line + headers) in bytes; beyond that hyper answers 431.
+pub const MAX_HEADER_BYTES: usize = 64 * 1024;
+/// Largest length (mm) accepted anywhere in an arm description: ±10 m.
+pub const MAX_LENGTH_MM: f64 = 10_000.0;

@@ -8,7 +8,7 @@ mod api_support;
 use std::time::{Duration, Instant};
 
 use eyrie::api::AppState;
-use eyrie::api::server::{self, ConnectionLimits, Server};
+use eyrie::api::http::server::{self, ConnectionLimits, Server};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 

@@ -10,7 +10,7 @@ use axum::response::IntoResponse;
 use eyrie::api::{ApiError, ServiceConfig};
 use eyrie::error_code::ErrorCode;
 use eyrie::jobs::{ErrorDetail, JobKind};
-use eyrie::plan::PlanError;
+use eyrie::pipeline::PlanError;
 use http_body_util::BodyExt;
 use serde_json::{Value, json};
 

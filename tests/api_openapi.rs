@@ -136,7 +136,10 @@ fn the_schemas_state_lengths_bounds_and_alternatives() {
     assert!(fixed(&s["ShapePose"]["properties"]["quaternion"], 4));
     assert_eq!(s["Endpoint"]["properties"]["position"]["items"]["maximum"], json!(eyrie::limits::MAX_COORDINATE_MM));
     let joints = &s["FkRequest"]["properties"]["joints"];
-    assert_eq!((&joints["minItems"], &joints["maxItems"]), (&json!(1), &json!(eyrie::kinematics::arm::MAX_JOINTS)));
+    assert_eq!(
+        (&joints["minItems"], &joints["maxItems"]),
+        (&json!(1), &json!(eyrie::kinematics::robot::arm::MAX_JOINTS))
+    );
     assert_eq!(s["BenchSpec"]["properties"]["waypoints"]["minimum"], json!(1));
     assert_eq!(s["BenchSpec"]["properties"]["runs"]["maximum"], json!(eyrie::limits::MAX_BENCH_RUNS));
     assert_eq!(s["PlanRequest"]["properties"]["seed"]["maximum"], json!(u64::MAX));

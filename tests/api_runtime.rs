@@ -11,8 +11,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::time::{Duration, Instant};
 
 use axum::http::{Method, StatusCode};
-use eyrie::api::server::{self, ConnectionLimits, MAX_HEADER_BYTES, Server};
+use eyrie::api::http::server::{self, ConnectionLimits, Server};
 use eyrie::api::{AppState, ServiceConfig};
+use eyrie::limits::MAX_HEADER_BYTES;
 use futures_util::StreamExt;
 use serde_json::{Value, json};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
@@ -293,7 +294,7 @@ async fn errors_of_the_http_layer_have_the_json_error_shape() {
         "{body}"
     );
     // 414: a request target over the limit.
-    let long = format!("{base}/healthz?{}", "q".repeat(eyrie::api::http_errors::MAX_URI_BYTES + 1));
+    let long = format!("{base}/healthz?{}", "q".repeat(eyrie::api::errors::http::MAX_URI_BYTES + 1));
     let answer = reqwest::get(&long).await.expect("sent");
     assert_eq!(answer.status(), 414);
     let body: Value = answer.json().await.expect("JSON");

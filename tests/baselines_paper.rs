@@ -3,7 +3,7 @@
 //! and the scenario file's `shortest_length` (no collision-free path is meaningfully shorter).
 
 use eyrie::benchmark::{BenchSpec, run_bench};
-use eyrie::planning::Algorithm;
+use eyrie::optimize::Algorithm;
 use eyrie::scenarios;
 
 const BASELINES: [Algorithm; 4] = [Algorithm::De, Algorithm::Ga, Algorithm::Sa, Algorithm::Pso];

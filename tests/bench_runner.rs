@@ -4,8 +4,8 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use eyrie::benchmark::{BenchReport, BenchRow, BenchSpec, run_bench};
-use eyrie::plan::{PlanError, PlanRequest, execute};
-use eyrie::planning::{Algorithm, RunControl};
+use eyrie::optimize::{Algorithm, RunControl};
+use eyrie::pipeline::{PlanError, PlanRequest, execute};
 
 fn small(scenarios: &[&str], algorithms: &[Algorithm], runs: usize) -> BenchSpec {
     BenchSpec {

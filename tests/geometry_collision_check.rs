@@ -2,11 +2,11 @@
 //! distances from the box's definition (face distance less the link radius), the closest pair
 //! by name, and the same pair and depth in arm mode's `START_IN_COLLISION`.
 
-use eyrie::api::collision::{CollisionRequest, check};
+use eyrie::api::routes::collision::{CollisionRequest, check};
 use eyrie::geometry::{Obstacle, Pose, ShapeKind};
 use eyrie::kinematics::ArmSpec;
-use eyrie::plan::{Endpoint, Mode, PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, Mode, PlanError, PlanRequest, execute};
 
 fn block(center: [f64; 3], edge: f64) -> Obstacle {
     Obstacle {

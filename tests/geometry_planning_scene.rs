@@ -8,9 +8,9 @@
 use std::path::PathBuf;
 
 use eyrie::geometry::{Obstacle, Pose, ShapeKind};
-use eyrie::plan::validate::validate;
-use eyrie::plan::{Endpoint, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::validate::validate;
+use eyrie::pipeline::{Endpoint, PlanRequest, execute};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
 

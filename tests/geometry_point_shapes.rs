@@ -4,8 +4,8 @@
 //! length is the length of the returned points.
 
 use eyrie::geometry::{Obstacle, Pose, ShapeKind};
-use eyrie::plan::{Endpoint, PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, PlanError, PlanRequest, execute};
 use serde_json::json;
 
 type V = [f64; 3];
@@ -110,7 +110,7 @@ fn at(p: V) -> Option<Endpoint> {
     Some(Endpoint { position: Some(p), ..Endpoint::default() })
 }
 
-fn plan(obstacles: Vec<Obstacle>, clearance: f64) -> eyrie::plan::PlanResult {
+fn plan(obstacles: Vec<Obstacle>, clearance: f64) -> eyrie::pipeline::PlanResult {
     let request = PlanRequest {
         start: at([-400.0, 0.0, 400.0]),
         goal: at([400.0, 30.0, 420.0]),

@@ -1,7 +1,7 @@
 //! Forward kinematics against independent values: the two known poses of the paper's arm, the
 //! arm scenarios' recorded tool positions, and a straight 4×4 D-H product written here.
 
-use eyrie::kinematics::fk::{DhChain, flange_frame, joint_frames};
+use eyrie::kinematics::robot::fk::{DhChain, flange_frame, joint_frames};
 use eyrie::kinematics::{ArmSpec, DhConvention, tool_pose};
 use eyrie::scenarios;
 use rand::rngs::StdRng;

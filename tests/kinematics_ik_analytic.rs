@@ -5,8 +5,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use eyrie::kinematics::fk::flange_frame;
 use eyrie::kinematics::ik::{IkMethod, solve};
+use eyrie::kinematics::robot::fk::flange_frame;
 use eyrie::kinematics::{ArmSpec, DhJoint, ToolTransform, tool_pose};
 use eyrie::math::Iso3;
 use proptest::prelude::*;

@@ -9,11 +9,11 @@
 
 use std::time::Duration;
 
-use eyrie::kinematics::fk::flange_frame;
+use eyrie::kinematics::ik::joint_wrap::mid_range;
+use eyrie::kinematics::ik::numeric::NumericOptions;
+use eyrie::kinematics::ik::pose_error::pose_distance;
 use eyrie::kinematics::ik::{IkMethod, solve_with};
-use eyrie::kinematics::ik_numeric::NumericOptions;
-use eyrie::kinematics::joint_wrap::mid_range;
-use eyrie::kinematics::pose_error::pose_distance;
+use eyrie::kinematics::robot::fk::flange_frame;
 use eyrie::kinematics::{ArmSpec, tool_pose};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

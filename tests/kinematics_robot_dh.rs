@@ -1,7 +1,7 @@
 //! D-H arms as robot models: the general chain reproduces D-H FK, the capsules sit on the link
 //! polyline, and self-collision flags no pose the real arm takes but does flag a folded arm.
 
-use eyrie::kinematics::fk::flange_frame;
+use eyrie::kinematics::robot::fk::flange_frame;
 use eyrie::kinematics::{ArmSpec, RobotModel, builtin, link_polyline};
 use parry3d_f64::math::Vector;
 

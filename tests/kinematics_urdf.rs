@@ -6,8 +6,8 @@ mod robot_support;
 
 use std::collections::BTreeMap;
 
-use eyrie::kinematics::robot::{PlacedShape, frame_pose, signed_distance};
-use eyrie::kinematics::robot_urdf::{UrdfInput, build};
+use eyrie::kinematics::robot::from_urdf::{UrdfInput, build};
+use eyrie::kinematics::robot::model::{PlacedShape, frame_pose, signed_distance};
 use eyrie::kinematics::{Frame, RobotModel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;

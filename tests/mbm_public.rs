@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use eyrie::kinematics::{ArmInput, RobotModel};
 use eyrie::mbm::{MbmProblem, MbmSettings, load_family, run_problems, urdf_arm_from_files};
-use eyrie::plan::{PlanError, PlanResult};
+use eyrie::pipeline::{PlanError, PlanResult};
 use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, read, request, scene};
 use robot_support::{MBM, UrdfCheck};
 use serde_json::Value;

@@ -3,8 +3,8 @@
 //! pair of trajectory samples so that the tool moves no more than 5 mm between checks.
 
 use eyrie::kinematics::ArmSpec;
-use eyrie::plan::{PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{PlanRequest, execute};
 use eyrie::scenarios;
 
 type V = [f64; 3];
@@ -137,7 +137,7 @@ fn a_start_inside_a_sphere_names_the_link_and_the_sphere() {
     };
     let err = execute(&request, &mut RunControl::none()).expect_err("start collides");
     match err {
-        eyrie::plan::PlanError::EndpointContact { endpoint: "start", obstacle: sphere, link, distance, .. } => {
+        eyrie::pipeline::PlanError::EndpointContact { endpoint: "start", obstacle: sphere, link, distance, .. } => {
             assert_eq!(sphere, 1);
             assert!(matches!(link, 3 | 5), "{link:?}");
             assert!(distance < 0.0);
@@ -149,7 +149,7 @@ fn a_start_inside_a_sphere_names_the_link_and_the_sphere() {
 #[test]
 fn an_unreachable_pose_goal_is_goal_unreachable_with_numbers() {
     let s = scenarios::find("arm/a0").expect("a0");
-    let goal = eyrie::plan::Endpoint { position: Some([2000.0, 0.0, 500.0]), ..Default::default() };
+    let goal = eyrie::pipeline::Endpoint { position: Some([2000.0, 0.0, 500.0]), ..Default::default() };
     let request = PlanRequest { scenario: Some(s.name.clone()), goal: Some(goal), ..PlanRequest::default() };
     let err = execute(&request, &mut RunControl::none()).expect_err("out of reach");
     assert_eq!(err.code().as_str(), "GOAL_UNREACHABLE", "{err}");

@@ -2,8 +2,8 @@
 //! point of any link capsule (or the tool) moves farther than the bound says. True positions
 //! come from `kinematics::link_polyline`, not from the collision model's own FK.
 
+use eyrie::collision::certificate::MotionBound;
 use eyrie::kinematics::{ArmSpec, DhConvention, link_polyline};
-use eyrie::motion::certificate::MotionBound;
 use proptest::prelude::*;
 
 fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {

@@ -15,10 +15,10 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
 use eyrie::motion::Trajectory;
-use eyrie::motion::scurve::SCurve;
+use eyrie::motion::timing::scurve::SCurve;
 use eyrie::motion::timing::time_path_jerk;
-use eyrie::plan::{JointRateLimits, PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{JointRateLimits, PlanError, PlanRequest, execute};
 use eyrie::scenarios;
 
 /// SplitMix64, so the cases are the same on every run without the production RNG.

@@ -9,13 +9,13 @@
 //! corners; LIN samples within 0.1 mm / 0.1 mrad of the line. Each duration is printed beside
 //! the stop-at-every-waypoint timing's (`-- --nocapture`).
 
+use eyrie::collision::model::CollisionModel;
 use eyrie::kinematics::ArmSpec;
 use eyrie::motion::Trajectory;
-use eyrie::motion::collision::CollisionModel;
-use eyrie::motion::deliver::deliver;
+use eyrie::motion::delivery::deliver::deliver;
 use eyrie::motion::timing::{TimingMethod, time_path_jerk};
-use eyrie::plan::{Endpoint, JointRateLimits, Motion, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, JointRateLimits, Motion, PlanRequest, execute};
 use nalgebra::{UnitQuaternion, Vector3};
 
 mod dh_support;

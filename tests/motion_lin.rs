@@ -5,8 +5,8 @@
 
 use eyrie::kinematics::{ArmInput, ArmSpec, IkMethod, ik};
 use eyrie::motion::Trajectory;
-use eyrie::plan::{Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, execute};
 use nalgebra::{UnitQuaternion, Vector3};
 
 mod dh_support;

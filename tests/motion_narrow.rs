@@ -7,8 +7,8 @@
 mod dh_support;
 
 use eyrie::kinematics::{ArmInput, ArmSpec, ToolTransform, builtin};
-use eyrie::plan::{PlanError, PlanRequest, PlanResult, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{PlanError, PlanRequest, PlanResult, execute};
 use nalgebra::{Matrix4, Vector3};
 use parry3d_f64::math::{Pose, Rot3, Vector};
 use parry3d_f64::query::distance;

@@ -3,8 +3,8 @@
 //! followed with a verified trajectory.
 
 use eyrie::kinematics::{ArmSpec, tool_pose};
-use eyrie::plan::{Endpoint, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, PlanRequest, execute};
 
 #[test]
 fn paper_four_reports_the_goal_out_of_reach_and_keeps_the_point_path() {

@@ -14,15 +14,15 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use dh_support::fk;
+use eyrie::collision::model::CollisionModel;
 use eyrie::error_code::ErrorCode;
 use eyrie::kinematics::ArmSpec;
-use eyrie::motion::collision::CollisionModel;
-use eyrie::motion::deliver::deliver;
-use eyrie::motion::sequence::{ComposeError, Part, SequenceLimits, compose};
-use eyrie::plan::{
+use eyrie::motion::delivery::deliver::deliver;
+use eyrie::motion::delivery::sequence::{ComposeError, Part, SequenceLimits, compose};
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{
     Endpoint, JointRateLimits, Motion, PlanError, PlanRequest, PlanResult, Segment, SegmentReport, execute,
 };
-use eyrie::planning::RunControl;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const HOME: [f64; 6] = [0.0, -1.0, 1.2, -0.6, 1.1, 0.0];
@@ -248,7 +248,7 @@ fn bad_sequences_name_their_field() {
     assert_eq!(field_of(&last), "segments[4].blend_radius");
     let many = PlanRequest { segments: Some(vec![base.segments.as_ref().expect("s")[0].clone(); 65]), ..base.clone() };
     assert_eq!(field_of(&many), "segments");
-    let point = PlanRequest { mode: Some(eyrie::plan::Mode::Point), ..base.clone() };
+    let point = PlanRequest { mode: Some(eyrie::pipeline::Mode::Point), ..base.clone() };
     assert_eq!(field_of(&point), "mode");
     let budget = PlanRequest { population: 1000, iterations: 5000, ..base.clone() };
     assert_eq!(field_of(&budget), "segments");

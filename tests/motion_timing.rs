@@ -9,11 +9,11 @@ use copp::robot::Robot;
 use copp::solver::topp2_ra::{ReachSet2OptionsBuilder, Topp2ProblemBuilder, s_to_t_topp2, topp2_ra};
 use eyrie::kinematics::ArmSpec;
 use eyrie::motion::Trajectory;
-use eyrie::motion::blend::{BlendedPath, DEFAULT_MAX_DEVIATION};
-use eyrie::motion::phase::Profile;
+use eyrie::motion::timing::blend::{BlendedPath, DEFAULT_MAX_DEVIATION};
+use eyrie::motion::timing::phase::Profile;
 use eyrie::motion::timing::{TimingMethod, time_path, time_path_blended};
-use eyrie::plan::{Endpoint, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, PlanRequest, execute};
 use eyrie::scenarios;
 use nalgebra::DMatrix;
 

@@ -2,12 +2,12 @@
 //! the test's own model: a standard D-H product written out here, capsules along each link's
 //! `d` and `a` offsets, the gripper posed on the flange, and parry distances between them.
 
+use eyrie::collision::certificate::{MotionBound, Scratch, certify_edge};
+use eyrie::collision::model::CollisionModel;
 use eyrie::geometry::{Obstacle, Pose, ShapeKind, Sphere};
 use eyrie::kinematics::{ArmInput, ArmSpec};
-use eyrie::motion::certificate::{MotionBound, Scratch, certify_edge};
-use eyrie::motion::collision::CollisionModel;
-use eyrie::plan::{PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{PlanError, PlanRequest, execute};
 use eyrie::scenarios;
 use parry3d_f64::math::{Matrix, Pose as Iso, Rot3, Vector};
 use parry3d_f64::query;

@@ -6,12 +6,12 @@
 
 mod robot_support;
 
-use eyrie::kinematics::robot_urdf::{UrdfInput, build};
+use eyrie::collision::certificate::{MotionBound, Scratch, certify_edge};
+use eyrie::collision::model::CollisionModel;
+use eyrie::kinematics::robot::from_urdf::{UrdfInput, build};
 use eyrie::kinematics::{ArmInput, RobotModel};
-use eyrie::motion::certificate::{MotionBound, Scratch, certify_edge};
-use eyrie::motion::collision::CollisionModel;
-use eyrie::plan::{Endpoint, Mode, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, Mode, PlanRequest, execute};
 use nalgebra::{Point3, Vector3};
 use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, read, request, scene, spheres_arm};
 use robot_support::{UrdfCheck, yaml};
@@ -172,7 +172,7 @@ fn certificate_never_certifies_an_edge_dense_sampling_finds_in_collision() {
             goal: Some(Endpoint { joints: Some(goal.clone()), ..Endpoint::default() }),
             ..PlanRequest::default()
         };
-        let valid = eyrie::plan::validate::validate(&request).unwrap();
+        let valid = eyrie::pipeline::validate::validate(&request).unwrap();
         let model = CollisionModel::from_robot(&robot, &valid.obstacles, 0.0, true).with_solids(valid.solids.clone());
         let bound = MotionBound::for_model(&model);
         let prims = scene(&format!("{family}/scene{k:04}.yaml"));
@@ -203,7 +203,7 @@ fn certificate_never_certifies_an_edge_dense_sampling_finds_in_collision() {
 
 #[test]
 fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_checker() {
-    use eyrie::motion::robot_fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
+    use eyrie::collision::fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
     let robot = spheres_robot();
     let check = UrdfCheck::new(&read("ur5_spherized.urdf"));
     let disabled = disabled_pairs(&check, &read("ur5.srdf"));
@@ -222,7 +222,7 @@ fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_che
             goal: Some(Endpoint { joints: Some(vec![0.1; 6]), ..Endpoint::default() }),
             ..PlanRequest::default()
         };
-        let Ok(valid) = eyrie::plan::validate::validate(&request) else { continue };
+        let Ok(valid) = eyrie::pipeline::validate::validate(&request) else { continue };
         let model = CollisionModel::from_robot(&robot, &valid.obstacles, 0.0, true).with_solids(valid.solids.clone());
         let bodies = model.robot_bodies().unwrap();
         assert!(bodies.all_balls());
@@ -262,7 +262,7 @@ fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_che
 
 #[test]
 fn collision_check_names_the_closest_pair_and_measures_it_as_the_independent_checker() {
-    use eyrie::api::collision::{CollisionRequest, check};
+    use eyrie::api::routes::collision::{CollisionRequest, check};
     let check_urdf = UrdfCheck::new(&read("ur5_spherized.urdf"));
     let disabled = disabled_pairs(&check_urdf, &read("ur5.srdf"));
     let family = "bookshelf_small_ur5";

@@ -8,8 +8,8 @@ mod robot_support;
 
 use eyrie::geometry::{Obstacle, Sphere};
 use eyrie::kinematics::ArmInput;
-use eyrie::plan::{Bounds, Endpoint, Mode, Motion, PlanError, PlanRequest, Segment, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Bounds, Endpoint, Mode, Motion, PlanError, PlanRequest, Segment, execute};
 use nalgebra::{Isometry3, Point3, Vector3};
 use robot_support::UrdfCheck;
 use robot_support::mbm::{JOINTS, disabled_pairs, margin, read, spheres_arm};
@@ -50,7 +50,7 @@ fn assert_no_self_collision(check: &UrdfCheck, samples: &[Vec<f64>]) {
     }
 }
 
-fn sample_joints(result: &eyrie::plan::PlanResult) -> Vec<Vec<f64>> {
+fn sample_joints(result: &eyrie::pipeline::PlanResult) -> Vec<Vec<f64>> {
     result.trajectory.as_ref().expect("a trajectory").points.iter().map(|p| p.positions.clone()).collect()
 }
 

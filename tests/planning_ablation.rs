@@ -5,15 +5,15 @@
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use eyrie::planning::swarm::geo::Geo;
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::swarm::geo::Geo;
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Optimizer, PointProblem, RunControl};
 use eyrie::scenarios;
 
 const SEEDS: u64 = 30;
 
 fn problem(s: &scenarios::Scenario, waypoints: usize) -> PointProblem {
-    let p = |e: &eyrie::plan::Endpoint| e.position.expect("paper scenarios give positions");
+    let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("paper scenarios give positions");
     PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, waypoints)
 }
 

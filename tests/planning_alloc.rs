@@ -9,7 +9,7 @@ use std::alloc::System;
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
 use eyrie::geometry::Sphere;
-use eyrie::planning::{Objective, PointProblem};
+use eyrie::optimize::{Objective, PointProblem};
 use eyrie::scenarios;
 
 #[global_allocator]
@@ -17,7 +17,7 @@ static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 fn paper_four() -> PointProblem {
     let s = scenarios::find("paper/four").expect("paper/four exists");
-    let p = |e: &eyrie::plan::Endpoint| e.position.expect("paper scenarios give positions");
+    let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("paper scenarios give positions");
     PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, 3)
 }
 

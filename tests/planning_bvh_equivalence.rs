@@ -7,10 +7,10 @@ mod planning_support;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
-use eyrie::planning::local::refine::{RefineOptions, polyline_length, strictly_clear};
-use eyrie::planning::local::refine_select::{SelectOptions, refine_candidates};
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::local::refine::{RefineOptions, polyline_length, strictly_clear};
+use eyrie::optimize::local::refine_select::{SelectOptions, refine_candidates};
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Optimizer, PointProblem, RunControl};
 use planning_support::cluttered;
 
 fn scene_problem(waypoints: usize) -> PointProblem {

@@ -11,7 +11,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use eyrie::planning::{Algorithm, Budget, Objective, Optimizer, Outcome, Progress, RunControl, StopReason, registry};
+use eyrie::optimize::{Algorithm, Budget, Objective, Optimizer, Outcome, Progress, RunControl, StopReason, registry};
 
 /// `sum (x_i - c_i)^2` over `[-5, 5]^n`, counting every call (a value-and-gradient call is one)
 /// and recording any probe outside the box.

@@ -4,8 +4,8 @@
 use std::sync::atomic::AtomicBool;
 
 use eyrie::geometry::Sphere;
-use eyrie::plan::{Endpoint, PlanError, PlanRequest, execute};
-use eyrie::planning::{PointProblem, RunControl};
+use eyrie::optimize::{PointProblem, RunControl};
+use eyrie::pipeline::{Endpoint, PlanError, PlanRequest, execute};
 
 fn request(scenario: &str) -> PlanRequest {
     PlanRequest { scenario: Some(scenario.into()), population: 20, iterations: 30, ..PlanRequest::default() }

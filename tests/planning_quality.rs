@@ -4,11 +4,11 @@
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use eyrie::planning::{Algorithm, Budget, PointProblem, RunControl, registry};
+use eyrie::optimize::{Algorithm, Budget, PointProblem, RunControl, registry};
 use eyrie::scenarios::{self, Scenario};
 
 fn problem(s: &Scenario) -> PointProblem {
-    let p = |e: &eyrie::plan::Endpoint| e.position.expect("paper scenarios give positions");
+    let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("paper scenarios give positions");
     PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, 3)
 }
 

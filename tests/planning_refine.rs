@@ -5,15 +5,15 @@
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use eyrie::planning::local::refine::{RefineOptions, polyline_length, refine, strictly_clear};
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::local::refine::{RefineOptions, polyline_length, refine, strictly_clear};
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Optimizer, PointProblem, RunControl};
 use eyrie::scenarios;
 
 #[test]
 fn refined_paths_are_collision_free_and_near_the_shortest() {
     for s in scenarios::with_prefix("paper/") {
-        let p = |e: &eyrie::plan::Endpoint| e.position.expect("paper scenarios give positions");
+        let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("paper scenarios give positions");
         let problem = PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, 3);
         let shortest = s.shortest_length.expect("paper scenarios have shortest_length");
         let mut lengths = Vec::new();

@@ -10,10 +10,10 @@ use rand::rngs::StdRng;
 
 use eyrie::geometry::solids::Split;
 use eyrie::limits::MAX_COORDINATE_MM;
-use eyrie::planning::local::refine::{RefineOptions, polyline_length, strictly_clear};
-use eyrie::planning::local::refine_select::{SelectOptions, refine_candidates};
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::local::refine::{RefineOptions, polyline_length, strictly_clear};
+use eyrie::optimize::local::refine_select::{SelectOptions, refine_candidates};
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Optimizer, PointProblem, RunControl};
 use planning_support::shapes::{ShapeScene, reference_shape, shape_clearance, shape_reference_length, shaped};
 
 fn problem(scene: &ShapeScene) -> PointProblem {

@@ -9,10 +9,10 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
-use eyrie::planning::local::refine::{RefineOptions, polyline_length, strictly_clear};
-use eyrie::planning::local::refine_select::{SelectOptions, refine_candidates};
-use eyrie::planning::swarm::igeo::Igeo;
-use eyrie::planning::{Budget, Optimizer, PointProblem, RunControl};
+use eyrie::optimize::local::refine::{RefineOptions, polyline_length, strictly_clear};
+use eyrie::optimize::local::refine_select::{SelectOptions, refine_candidates};
+use eyrie::optimize::swarm::igeo::Igeo;
+use eyrie::optimize::{Budget, Optimizer, PointProblem, RunControl};
 use eyrie::scenarios;
 use planning_support::{Scene, cluttered, paper_like, reference_length};
 
@@ -211,7 +211,7 @@ fn measure_refine_options() {
 #[test]
 fn the_final_stage_never_lengthens_the_paper_paths() {
     for s in scenarios::with_prefix("paper/") {
-        let p = |e: &eyrie::plan::Endpoint| e.position.expect("position");
+        let p = |e: &eyrie::pipeline::Endpoint| e.position.expect("position");
         let problem = PointProblem::new(p(&s.start), p(&s.goal), s.obstacles.clone(), 0.0, 3);
         let mut changed = 0;
         for seed in 0..10 {

@@ -56,7 +56,7 @@ fn a_bench_overlays_every_algorithm_with_a_band_and_goes_logarithmic_over_a_wide
 #[test]
 fn a_real_bench_gives_one_figure_per_scenario_with_a_line_and_band_per_algorithm() {
     use eyrie::benchmark::{BenchSpec, run_bench};
-    use eyrie::planning::Algorithm;
+    use eyrie::optimize::Algorithm;
     let spec = BenchSpec {
         scenarios: vec!["paper/one".to_owned(), "paper/two".to_owned()],
         algorithms: vec![Algorithm::De, Algorithm::Pso],

@@ -92,7 +92,7 @@ fn in_arm_mode_the_followed_tool_path_is_solid_and_the_waypoint_joins_are_dashed
     const FOLLOWED: &str = "#CC79A7";
     let (spheres, start, goal) = four_spheres();
     let mut result = plan_result(straight(start, goal, 4), straight(start, goal, 4), vec![1.0], None);
-    result.mode = eyrie::plan::Mode::Arm;
+    result.mode = eyrie::pipeline::Mode::Arm;
     result.tool_path = Some(straight(start, goal, 50));
     let svg = path_svg(&result, &spheres).expect("drawn");
     let lines = polylines(&svg);

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::sync::{Mutex, PoisonError};
 
 use crate::kinematics::ArmInput;
-use crate::kinematics::builtin::BUILTIN_ARMS;
+use crate::kinematics::robot::builtin::BUILTIN_ARMS;
 
 /// Most registered arms.
 pub const MAX_ARMS: usize = 64;

@@ -1,32 +1,14 @@
-//! HTTP API: one file per resource, each `router() -> Router<AppState>`, merged once in [`app`]
-//! under the tower-http layers (request id, tracing, metrics, error shape, CORS, compression,
+//! HTTP API: one file per resource ([`routes`]), merged once in [`app`] over the transport
+//! ([`http`]) and the one error shape ([`errors`]), under the tower-http layers (request id, tracing, metrics, error shape, CORS, compression,
 //! timeout, body limit, bearer token).
 
 pub mod arm_store;
-pub mod arms;
-pub mod auth;
-pub mod benchmarks;
-pub mod benchmarks_mbm;
-pub mod collision;
-pub mod error;
-pub mod error_responses;
-pub mod exports;
-pub mod health;
-pub mod http_errors;
+pub mod errors;
+pub mod http;
 pub mod http_metrics;
-pub mod jobs;
-pub mod json;
-pub mod kinematics;
-pub mod metrics;
 pub mod openapi;
 pub mod openapi_exact;
-pub mod peer;
-pub mod plan;
-pub mod plots;
-pub mod request_id;
-pub mod scenarios;
-pub mod server;
-pub mod state;
+pub mod routes;
 
 use axum::Router;
 use axum::extract::{DefaultBodyLimit, Request};
@@ -42,8 +24,8 @@ use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
 
-pub use error::{ApiError, ErrorBody};
-pub use state::{AppState, ServiceConfig};
+pub use errors::api_error::{ApiError, ErrorBody};
+pub use http::state::{AppState, ServiceConfig};
 
 use crate::jobs::ErrorDetail;
 
@@ -72,7 +54,7 @@ async fn json_errors(request: Request, next: Next) -> Response {
     if !(status.is_client_error() || status.is_server_error()) || is_json {
         return response;
     }
-    let code = error::code_for_status(status);
+    let code = errors::api_error::code_for_status(status);
     let message = match status {
         StatusCode::PAYLOAD_TOO_LARGE => "the body is larger than the limit".to_owned(),
         StatusCode::GATEWAY_TIMEOUT | StatusCode::REQUEST_TIMEOUT => {
@@ -104,22 +86,10 @@ fn cors(origins: &[String]) -> Option<CorsLayer> {
     )
 }
 
-/// The resource routers, merged: the one list that both the router and the OpenAPI document
-/// come from ([`openapi::document`]).
+/// Every route: the resource routers and the OpenAPI document's own, the list that both the
+/// router and the document come from ([`openapi::document`]).
 pub fn routes() -> OpenApiRouter<AppState> {
-    OpenApiRouter::new()
-        .merge(plan::router())
-        .merge(jobs::router())
-        .merge(benchmarks::router())
-        .merge(plots::router())
-        .merge(exports::router())
-        .merge(kinematics::router())
-        .merge(collision::router())
-        .merge(arms::router())
-        .merge(scenarios::router())
-        .merge(health::router())
-        .merge(metrics::router())
-        .merge(openapi::router())
+    routes::resources().merge(openapi::router())
 }
 
 /// The whole service: every route under every layer, with `state`.
@@ -129,7 +99,7 @@ pub fn app(state: AppState) -> Router {
     let mut router = router
         .fallback(no_route)
         .method_not_allowed_fallback(wrong_method)
-        .layer(middleware::from_fn_with_state(state.clone(), auth::require_token))
+        .layer(middleware::from_fn_with_state(state.clone(), http::auth::require_token))
         .layer(DefaultBodyLimit::disable())
         .layer(RequestBodyLimitLayer::new(config.max_body_bytes))
         // Outside the limit, so the limit bounds the inflated size; another encoding is 415.
@@ -140,7 +110,7 @@ pub fn app(state: AppState) -> Router {
         router = router.layer(cors);
     }
     router
-        .layer(middleware::from_fn(error::log_internal))
+        .layer(middleware::from_fn(errors::api_error::log_internal))
         .layer(middleware::from_fn(json_errors))
         .layer(middleware::from_fn_with_state(state.clone(), http_metrics::record))
         .layer(PropagateRequestIdLayer::x_request_id())
@@ -150,6 +120,6 @@ pub fn app(state: AppState) -> Router {
         }))
         .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
         // Before the id is set: an unusable client id is dropped and replaced by a UUID.
-        .layer(middleware::from_fn(request_id::sanitize))
+        .layer(middleware::from_fn(http::request_id::sanitize))
         .with_state(state)
 }

@@ -12,7 +12,9 @@ use utoipa::{Modify, OpenApi};
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
-use super::{AppState, collision, jobs, state};
+use super::AppState;
+use super::http::state;
+use super::routes::{collision, jobs};
 use crate::limits;
 
 struct BearerToken;
@@ -31,7 +33,7 @@ impl Modify for BearerToken {
 }
 
 /// The document's frame: info, shared schemas, security and tags; the paths come from the
-/// router ([`super::routes`]).
+/// routers ([`super::routes::resources`] and this file's own).
 #[derive(OpenApi)]
 #[openapi(
     info(title = "Eyrie", description = "Motion planning for 6-axis arms over HTTP. All lengths mm, angles rad, times s."),
@@ -70,7 +72,7 @@ pub fn limit_table() -> Vec<(&'static str, Value, &'static str)> {
         ("max_workspace_samples", json!(limits::MAX_WORKSPACE_SAMPLES), "`samples` of a workspace sweep"),
         ("max_bench_runs", json!(limits::MAX_BENCH_RUNS), "`runs` of a benchmark"),
         ("max_mbm_problems", json!(limits::MAX_MBM_PROBLEMS), "`problems` of a MotionBenchMaker benchmark"),
-        ("max_joints", json!(crate::kinematics::arm::MAX_JOINTS), "rows of an arm's `dh`"),
+        ("max_joints", json!(crate::kinematics::robot::arm::MAX_JOINTS), "rows of an arm's `dh`"),
         ("max_page", json!(jobs::MAX_PAGE), "`limit` of `GET /v1/jobs`"),
     ]
 }
@@ -87,7 +89,7 @@ fn add_limits(doc: &mut Value) {
     let rows = [
         ("waypoints", "minimum", json!(1)),
         ("waypoints", "maximum", json!(limits::MAX_WAYPOINTS)),
-        ("population", "minimum", json!(crate::plan::validate::MIN_POPULATION)),
+        ("population", "minimum", json!(crate::pipeline::validate::MIN_POPULATION)),
         ("population", "maximum", json!(limits::MAX_POPULATION)),
         ("iterations", "minimum", json!(1)),
         ("iterations", "maximum", json!(limits::MAX_ITERATIONS)),
@@ -103,14 +105,14 @@ fn add_limits(doc: &mut Value) {
         ("clearance", "minimum", json!(0)),
         ("clearance", "maximum", json!(limits::MAX_COORDINATE_MM)),
         ("segments", "minItems", json!(1)),
-        ("segments", "maxItems", json!(crate::plan::segment::MAX_SEGMENTS)),
+        ("segments", "maxItems", json!(crate::pipeline::segment::MAX_SEGMENTS)),
     ];
     for (field, key, value) in rows {
         set(doc, &format!("{plan}/{field}"), key, value);
     }
     let radius = "/components/schemas/Segment/properties/blend_radius";
     set(doc, radius, "minimum", json!(0));
-    set(doc, radius, "maximum", json!(crate::plan::segment::MAX_BLEND_RADIUS));
+    set(doc, radius, "maximum", json!(crate::pipeline::segment::MAX_BLEND_RADIUS));
     // Batch items are checked one by one: a malformed item gets its own 422 entry, so any
     // JSON value is accepted in the array.
     let any_item = json!({ "anyOf": [
@@ -168,7 +170,10 @@ fn catch_all_names(doc: &mut Value) {
 pub fn document() -> &'static Value {
     static DOC: OnceLock<Value> = OnceLock::new();
     DOC.get_or_init(|| {
-        let (_, api) = OpenApiRouter::with_openapi(ApiDoc::openapi()).merge(super::routes()).split_for_parts();
+        let (_, api) = OpenApiRouter::with_openapi(ApiDoc::openapi())
+            .merge(super::routes::resources())
+            .merge(router())
+            .split_for_parts();
         let mut doc = serde_json::to_value(api).unwrap_or(Value::Null);
         catch_all_names(&mut doc);
         add_limits(&mut doc);

@@ -8,13 +8,16 @@ use std::f64::consts::TAU;
 
 use serde_json::{Value, json};
 
-use super::{arm_store, jobs, state};
-use crate::kinematics::arm::{MAX_JOINTS, MAX_LENGTH_MM};
-use crate::kinematics::builtin::BUILTIN_ARMS;
-use crate::kinematics::tool_shapes::MAX_TOOL_SHAPES;
+use super::arm_store;
+use super::http::state;
+use super::routes::jobs;
+use crate::kinematics::robot::arm::MAX_JOINTS;
+use crate::kinematics::robot::builtin::BUILTIN_ARMS;
+use crate::kinematics::robot::tool_shapes::MAX_TOOL_SHAPES;
 use crate::limits;
-use crate::plan::Mode;
-use crate::plan::validate::{MAX_TOOL_SPEED, MIN_POPULATION};
+use crate::limits::MAX_LENGTH_MM;
+use crate::pipeline::Mode;
+use crate::pipeline::validate::{MAX_TOOL_SPEED, MIN_POPULATION};
 use crate::scenarios;
 
 /// A finite coordinate (mm) within [`limits::MAX_COORDINATE_MM`].

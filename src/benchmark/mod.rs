@@ -13,188 +13,19 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
-pub mod problem;
+mod report;
+mod spec;
 pub mod stats;
 pub mod table;
 
-use self::problem::{bench_problem, bench_request};
+pub use report::{BenchCurve, BenchProgress, BenchReport, BenchRow};
+pub use spec::BenchSpec;
+
+use self::spec::bench_problem;
 use self::stats::RunRecord;
-use crate::limits;
-use crate::math::Real;
-use crate::plan::PlanError;
-use crate::plan::validate::check_budget;
-use crate::planning::{Algorithm, Budget, Optimizer, PointProblem, RunControl, StopReason, registry};
-
-/// What to run. Every field has a default: the paper's four scenarios, all six algorithms,
-/// 30 runs of 50 × 200 with 3 waypoints, seeds from 0.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields, default)]
-#[schema(example = json!({"scenarios": ["paper/four"], "algorithms": ["igeo", "geo"], "runs": 10}))]
-pub struct BenchSpec {
-    /// Point-mode built-in scenarios, e.g. `paper/four`.
-    pub scenarios: Vec<String>,
-    /// The optimisers to compare.
-    pub algorithms: Vec<Algorithm>,
-    /// Runs per scenario × algorithm, 1 to `limits::MAX_BENCH_RUNS` (100).
-    pub runs: usize,
-    /// Population size of every run (the paper: 50).
-    pub population: usize,
-    /// Iterations of every run (the paper: 200).
-    pub iterations: usize,
-    /// Interpolation points of every path (the paper: 3).
-    pub waypoints: usize,
-    /// Seed of run 0; run `r` uses `seed + r` (wrapping).
-    pub seed: u64,
-    /// Wall-clock limit of the whole bench (ms), from its start; past it the bench stops with
-    /// `TIMED_OUT`. A job takes the server's maximum when absent and refuses one above it.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 1)]
-    pub deadline_ms: Option<u64>,
-}
-
-impl Default for BenchSpec {
-    fn default() -> Self {
-        Self {
-            scenarios: crate::scenarios::with_prefix("paper/").map(|s| s.name.clone()).collect(),
-            algorithms: Algorithm::ALL.to_vec(),
-            runs: 30,
-            population: 50,
-            iterations: 200,
-            waypoints: 3,
-            seed: 0,
-            deadline_ms: None,
-        }
-    }
-}
-
-/// One cell of Table 2: a scenario × algorithm over its runs. Fitness and lengths in mm.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct BenchRow {
-    /// The scenario, e.g. `paper/four`.
-    pub scenario: String,
-    /// The optimiser.
-    pub algorithm: Algorithm,
-    /// Number of runs.
-    pub runs: usize,
-    /// Best (lowest) paper fitness over the runs, eq. (28) (mm).
-    pub best: Real,
-    /// Worst (highest) paper fitness, eq. (28) (mm); 101 × length when a run's path collides.
-    pub worst: Real,
-    /// Mean paper fitness, eq. (28) (mm).
-    pub mean: Real,
-    /// Mean path length, eq. (26) (mm).
-    pub mean_length: Real,
-    /// Fraction of runs whose path is collision-free, eq. (27), in [0, 1].
-    pub success_rate: Real,
-    /// Mean wall-clock time of one optimiser run (ms), with the runs sharing the cores.
-    pub mean_ms: Real,
-}
-
-/// One cell's convergence: the optimiser's best objective after each iteration (mm; the length
-/// plus the optimiser's internal penalty, equal to the length once collision-free).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct BenchCurve {
-    /// The scenario.
-    pub scenario: String,
-    /// The optimiser.
-    pub algorithm: Algorithm,
-    /// Mean over the runs, per iteration.
-    pub mean: Vec<Real>,
-    /// Best run, per iteration.
-    pub best: Vec<Real>,
-    /// Worst run, per iteration.
-    pub worst: Vec<Real>,
-}
-
-/// The reproduced Table 2 and the convergence of every cell.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct BenchReport {
-    /// What was run.
-    pub spec: BenchSpec,
-    /// One row per scenario × algorithm, scenarios outermost, in the spec's order.
-    pub rows: Vec<BenchRow>,
-    /// One curve per row, same order.
-    pub curves: Vec<BenchCurve>,
-}
-
-/// How far a bench has got, reported after every finished run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
-pub struct BenchProgress {
-    /// Runs finished.
-    pub completed: usize,
-    /// Runs in all.
-    pub total: usize,
-}
-
-impl BenchSpec {
-    /// Checks every field, naming the first one that is wrong.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        if self.scenarios.is_empty() {
-            return Err(PlanError::invalid("scenarios", "name at least one scenario"));
-        }
-        if self.algorithms.is_empty() {
-            return Err(PlanError::invalid("algorithms", "name at least one algorithm"));
-        }
-        let known = crate::scenarios::all().len();
-        if self.scenarios.len() > known {
-            return Err(PlanError::invalid(
-                "scenarios",
-                format!("at most {known} scenarios, got {}", self.scenarios.len()),
-            ));
-        }
-        if self.algorithms.len() > Algorithm::ALL.len() {
-            let message = format!("at most {} algorithms, got {}", Algorithm::ALL.len(), self.algorithms.len());
-            return Err(PlanError::invalid("algorithms", message));
-        }
-        for (i, name) in self.scenarios.iter().enumerate() {
-            if self.scenarios[..i].contains(name) {
-                return Err(PlanError::invalid(format!("scenarios[{i}]"), format!("{name} is listed twice")));
-            }
-        }
-        for (i, alg) in self.algorithms.iter().enumerate() {
-            if self.algorithms[..i].contains(alg) {
-                return Err(PlanError::invalid(format!("algorithms[{i}]"), format!("{alg} is listed twice")));
-            }
-        }
-        if self.deadline_ms == Some(0) {
-            return Err(PlanError::invalid("deadline_ms", "must be at least 1 ms"));
-        }
-        if !(1..=limits::MAX_BENCH_RUNS).contains(&self.runs) {
-            return Err(PlanError::invalid(
-                "runs",
-                format!("must be between 1 and {}, got {}", limits::MAX_BENCH_RUNS, self.runs),
-            ));
-        }
-        check_budget(&bench_request(&self.scenarios[0], self))?;
-        let total = self.total_runs() as u64 * self.evaluations_per_run();
-        if total > limits::MAX_BENCH_EVALUATIONS {
-            let message = format!(
-                "scenarios × algorithms × runs × population × (iterations + 1) = {total} evaluations exceeds {}",
-                limits::MAX_BENCH_EVALUATIONS
-            );
-            return Err(PlanError::invalid("runs", message));
-        }
-        Ok(())
-    }
-
-    /// The evaluation budget every run gets, GEO's N·(T+1).
-    pub fn evaluations_per_run(&self) -> u64 {
-        self.population as u64 * (self.iterations as u64 + 1)
-    }
-
-    /// The seed of run `run` (the same in every cell): `seed + run`.
-    pub fn run_seed(&self, run: usize) -> u64 {
-        self.seed.wrapping_add(run as u64)
-    }
-
-    /// Number of optimiser runs in all.
-    pub fn total_runs(&self) -> usize {
-        self.scenarios.len() * self.algorithms.len() * self.runs
-    }
-}
+use crate::optimize::{Budget, Optimizer, PointProblem, RunControl, StopReason, registry};
+use crate::pipeline::PlanError;
 
 /// One optimiser run of the bench; `Err` when it was cancelled or ran past `deadline_ms`.
 fn one_run(

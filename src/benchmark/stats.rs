@@ -1,9 +1,9 @@
 //! Turning the runs of one bench cell (scenario × algorithm) into its Table 2 row and its
 //! convergence band. Pure arithmetic in a fixed order, so the numbers never depend on threads.
 
-use crate::benchmark::{BenchCurve, BenchRow};
+use super::report::{BenchCurve, BenchRow};
 use crate::math::Real;
-use crate::planning::Algorithm;
+use crate::optimize::Algorithm;
 
 /// What one optimiser run left behind.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::benchmark::{BenchReport, BenchRow};
+use super::report::{BenchReport, BenchRow};
 
 /// The CSV header, the [`BenchRow`] fields in order.
 pub const CSV_HEADER: &str = "scenario,algorithm,runs,best,worst,mean,mean_length,success_rate,mean_ms";
@@ -72,7 +72,7 @@ impl BenchReport {
 #[cfg(test)]
 mod tests {
     use crate::benchmark::{BenchReport, BenchRow, BenchSpec};
-    use crate::planning::Algorithm;
+    use crate::optimize::Algorithm;
 
     fn report() -> BenchReport {
         let row = BenchRow {

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::benchmark::{BenchProgress, BenchSpec, run_bench};
-use crate::planning::Algorithm;
+use crate::optimize::Algorithm;
 
 /// How `eyrie bench` prints the table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -96,20 +96,20 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     bar.finish_and_clear();
     let report = match report {
         Ok(report) => report,
-        Err(e) => return super::fail(&e.to_string()),
+        Err(e) => return super::output::fail(&e.to_string()),
     };
     if let Some(dir) = &args.plots {
         match crate::plots::write_bench_plots(dir, &report) {
             Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
-            Err(e) => return super::fail(&e.to_string()),
+            Err(e) => return super::output::fail(&e.to_string()),
         }
     }
     match args.format {
-        BenchFormat::Markdown => super::print_text(report.to_markdown().trim_end()),
-        BenchFormat::Csv => super::print_text(report.to_csv().trim_end()),
+        BenchFormat::Markdown => super::output::print_text(report.to_markdown().trim_end()),
+        BenchFormat::Csv => super::output::print_text(report.to_csv().trim_end()),
         BenchFormat::Json => match report.rows_json() {
-            Ok(json) => super::print_text(&json),
-            Err(e) => super::fail(&format!("could not encode the table: {e}")),
+            Ok(json) => super::output::print_text(&json),
+            Err(e) => super::output::fail(&format!("could not encode the table: {e}")),
         },
     }
 }

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use serde::Serialize;
 
-use crate::kinematics::fk::{flange_frame, joint_frames};
+use crate::kinematics::robot::fk::{flange_frame, joint_frames};
 use crate::kinematics::{ArmSpec, tool_pose};
 use crate::math::{Iso3, Real};
 
@@ -91,8 +91,8 @@ pub struct FkArgs {
 /// Runs `eyrie fk`.
 pub fn run(args: &FkArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
-        Err(message) => super::fail(&message),
+        Ok(out) => super::output::print_json(&out),
+        Err(message) => super::output::fail(&message),
     }
 }
 

@@ -4,8 +4,8 @@
 use std::process::ExitCode;
 
 use super::fk::{ArmArg, parse_numbers};
+use crate::kinematics::ik::numeric::NumericOptions;
 use crate::kinematics::ik::{IkMethod, solve_with};
-use crate::kinematics::ik_numeric::NumericOptions;
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
 
 /// Arguments of `eyrie ik`.
@@ -37,8 +37,8 @@ pub struct IkArgs {
 /// Runs `eyrie ik`.
 pub fn run(args: &IkArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
-        Err(message) => super::fail(&message),
+        Ok(out) => super::output::print_json(&out),
+        Err(message) => super::output::fail(&message),
     }
 }
 

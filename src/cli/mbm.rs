@@ -80,18 +80,18 @@ fn progress_bar(total: usize) -> ProgressBar {
 pub fn run(args: &MbmArgs) -> ExitCode {
     let arm = match arm_of(args) {
         Ok(arm) => arm,
-        Err(e) => return super::fail(&e.to_string()),
+        Err(e) => return super::output::fail(&e.to_string()),
     };
     let robot = match arm.robot() {
         Ok(robot) => robot,
-        Err(e) => return super::fail(&MbmError::Robot(e.to_string()).to_string()),
+        Err(e) => return super::output::fail(&MbmError::Robot(e.to_string()).to_string()),
     };
     let joints = robot.joint_names();
     let mut problems: Vec<MbmProblem> = Vec::new();
     for dir in &args.dirs {
         match load_family(dir, &joints, Some(&args.group), args.limit) {
             Ok(mut family) => problems.append(&mut family),
-            Err(e) => return super::fail(&e.to_string()),
+            Err(e) => return super::output::fail(&e.to_string()),
         }
     }
     let settings = MbmSettings { seed: args.seed, problem_deadline_ms: args.deadline_ms, deadline_ms: None };
@@ -108,10 +108,10 @@ pub fn run(args: &MbmArgs) -> ExitCode {
     bar.finish_and_clear();
     let report = match report {
         Ok(report) => report,
-        Err(e) => return super::fail(&e.to_string()),
+        Err(e) => return super::output::fail(&e.to_string()),
     };
     match args.format {
-        MbmFormat::Markdown => super::print_text(report.to_markdown().trim_end()),
-        MbmFormat::Json => super::print_json(&report),
+        MbmFormat::Markdown => super::output::print_text(report.to_markdown().trim_end()),
+        MbmFormat::Json => super::output::print_json(&report),
     }
 }

@@ -11,8 +11,8 @@ use std::process::ExitCode;
 
 use serde_json::json;
 
-use crate::plan::{PlanError, PlanRequest, execute};
-use crate::planning::RunControl;
+use crate::optimize::RunControl;
+use crate::pipeline::{PlanError, PlanRequest, execute};
 
 /// Arguments of `eyrie plan`.
 #[derive(Debug, clap::Args)]
@@ -70,17 +70,17 @@ pub fn run(args: &PlanArgs) -> ExitCode {
             request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh).as_ref(),
         ) {
             Ok(files) => files.iter().for_each(|f| eprintln!("eyrie: wrote {}", f.display())),
-            Err(e) => return super::fail(&e.to_string()),
+            Err(e) => return super::output::fail(&e.to_string()),
         }
     }
     if let Some(file) = &args.trajectory_csv {
         let Some(trajectory) = &result.trajectory else {
-            return super::fail("the plan has no trajectory, so no CSV was written");
+            return super::output::fail("the plan has no trajectory, so no CSV was written");
         };
-        if let Err(e) = std::fs::write(file, crate::motion::export::to_csv(trajectory)) {
-            return super::fail(&format!("{}: {e}", file.display()));
+        if let Err(e) = std::fs::write(file, crate::motion::delivery::export::to_csv(trajectory)) {
+            return super::output::fail(&format!("{}: {e}", file.display()));
         }
         eprintln!("eyrie: wrote {}", file.display());
     }
-    super::print_json(&result)
+    super::output::print_json(&result)
 }

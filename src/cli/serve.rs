@@ -9,8 +9,8 @@ use std::time::Duration;
 use clap::ValueEnum;
 use tracing_subscriber::EnvFilter;
 
-use crate::api::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
-use crate::api::state::{
+use crate::api::http::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
+use crate::api::http::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
     DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
 };
@@ -316,7 +316,7 @@ pub fn run(args: ServeArgs) -> ExitCode {
     init_tracing(args.log_format);
     let runtime = match tokio::runtime::Builder::new_multi_thread().enable_all().thread_name("eyrie-http").build() {
         Ok(rt) => rt,
-        Err(e) => return super::fail(&format!("cannot start the async runtime: {e}")),
+        Err(e) => return super::output::fail(&format!("cannot start the async runtime: {e}")),
     };
     let outcome = runtime.block_on(serve(args));
     // Worker threads still busy (a forced stop) are not waited for.
@@ -331,6 +331,6 @@ pub fn run(args: ServeArgs) -> ExitCode {
             eprintln!("eyrie: second signal; stopped at once");
             ExitCode::from(EXIT_FORCED)
         }
-        Err(e) => super::fail(&e),
+        Err(e) => super::output::fail(&e),
     }
 }

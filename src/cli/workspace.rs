@@ -25,8 +25,8 @@ pub struct WorkspaceArgs {
 /// Runs `eyrie workspace`.
 pub fn run(args: &WorkspaceArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
-        Err(message) => super::fail(&message),
+        Ok(out) => super::output::print_json(&out),
+        Err(message) => super::output::fail(&message),
     }
 }
 

@@ -4,27 +4,13 @@
 use std::sync::Arc;
 
 use futures_util::StreamExt;
-use futures_util::stream::BoxStream;
 
-use super::model::{JobId, JobView};
+use super::backend_error::BackendError;
+use super::model::{JobId, JobUpdates, JobView};
 use super::redis::RedisJobs;
-use super::runner::{EnqueueError, JobRunner};
+use super::runner::JobRunner;
 use super::spec::{Executor, JobSpec};
 use super::store::{JobPage, ListQuery, StatusCounts};
-
-/// Why the backend could not answer.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum BackendError {
-    /// The job was refused (full store or pool, shutting down).
-    #[error(transparent)]
-    Enqueue(#[from] EnqueueError),
-    /// The shared store is unreachable; the client should retry.
-    #[error("the job store is unreachable: {0}")]
-    Unavailable(String),
-    /// A stored job could not be read or written (a bug, not the client's fault).
-    #[error("job store: {0}")]
-    Internal(String),
-}
 
 /// The job backend.
 #[derive(Clone)]
@@ -34,9 +20,6 @@ pub enum JobBackend {
     /// Redis, shared by every replica.
     Redis(Arc<RedisJobs>),
 }
-
-/// A job's snapshots, for Server-Sent Events; ends after the final one.
-pub type JobUpdates = BoxStream<'static, Arc<JobView>>;
 
 impl JobBackend {
     /// Accepts `view` (queued) to run `spec`; in memory the work runs through `executor`.

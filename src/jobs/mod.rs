@@ -2,7 +2,8 @@
 //! replicas.
 
 pub mod backend;
-pub mod bounded_text;
+pub mod backend_error;
+pub mod execute;
 pub mod memory;
 pub mod model;
 pub mod pool;
@@ -11,9 +12,12 @@ pub mod runner;
 pub mod spec;
 pub mod store;
 
-pub use backend::{BackendError, JobBackend, JobUpdates};
+pub use backend::JobBackend;
+pub use backend_error::BackendError;
 pub use memory::MemoryStore;
-pub use model::{ErrorDetail, JobAccepted, JobId, JobKind, JobLinks, JobOutput, JobProgress, JobStatus, JobView};
+pub use model::{
+    ErrorDetail, JobAccepted, JobId, JobKind, JobLinks, JobOutput, JobProgress, JobStatus, JobUpdates, JobView,
+};
 pub use pool::{PoolStats, SubmitError, WorkerPool};
 pub use runner::{EnqueueError, JobContext, JobRunner, JobWork, ProgressSink};
 pub use spec::{Executor, JobSpec};

@@ -1,5 +1,8 @@
 //! The job model: what a client sees of a job (status, progress, result or error).
 
+use std::sync::Arc;
+
+use futures_util::stream::BoxStream;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use uuid::Uuid;
@@ -7,8 +10,8 @@ use uuid::Uuid;
 use crate::benchmark::BenchReport;
 use crate::kinematics::ArmSpec;
 use crate::mbm::MbmReport;
-use crate::plan::{PlanError, PlanResult};
-use crate::planning::optimizer::Progress;
+use crate::optimize::optimizer::Progress;
+use crate::pipeline::{PlanError, PlanResult};
 
 /// A job id: a random UUIDv4.
 pub type JobId = Uuid;
@@ -241,3 +244,6 @@ pub fn now_ms() -> u64 {
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| u64::try_from(d.as_millis()).unwrap_or(u64::MAX))
 }
+
+/// A job's snapshots, for Server-Sent Events; ends after the final one.
+pub type JobUpdates = BoxStream<'static, Arc<JobView>>;

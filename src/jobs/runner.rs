@@ -11,7 +11,7 @@ use super::model::{ErrorDetail, JobId, JobKind, JobOutput, JobProgress, JobStatu
 use super::pool::{SubmitError, WorkerPool};
 use super::store::{JobStore, StoreError};
 use crate::error_code::ErrorCode;
-use crate::planning::optimizer::Progress;
+use crate::optimize::optimizer::Progress;
 
 /// Shortest time between two progress updates written to the store (the last one always is).
 pub const PROGRESS_INTERVAL: Duration = Duration::from_millis(20);

@@ -9,7 +9,7 @@ use super::model::{ErrorDetail, JobKind, JobOutput};
 use super::runner::JobContext;
 use crate::benchmark::BenchSpec;
 use crate::mbm::MbmSpec;
-use crate::plan::PlanSpec;
+use crate::pipeline::PlanSpec;
 
 /// A job's work as data.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

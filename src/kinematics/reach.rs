@@ -17,9 +17,10 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::arm::{ArmSpec, DhConvention};
-use super::fk::{DhChain, Frame};
-use super::ur_geometry::UrGeometry;
+use crate::kinematics::ik::ur_geometry::UrGeometry;
+use crate::kinematics::robot::arm::{ArmSpec, DhConvention};
+use crate::kinematics::robot::fk::DhChain;
+use crate::kinematics::robot::frame::Frame;
 use crate::math::{Real, TAU, Vec3};
 
 /// How the reach was obtained.

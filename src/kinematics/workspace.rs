@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::KinematicsError;
-use super::arm::ArmSpec;
-use super::fk::DhChain;
 use super::reach::{ReachKind, ReachModel, ReachVerdict};
+use crate::kinematics::robot::arm::ArmSpec;
+use crate::kinematics::robot::fk::DhChain;
 use crate::limits::MAX_WORKSPACE_SAMPLES;
 use crate::math::{Real, Vec3};
 

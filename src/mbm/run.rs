@@ -1,4 +1,4 @@
-//! Running the problems: each valid one is planned in arm mode by [`crate::plan::execute`], the
+//! Running the problems: each valid one is planned in arm mode by [`crate::pipeline::execute`], the
 //! pipeline of `POST /v1/plan`, on the calling thread (one planning thread), one after the other.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -8,9 +8,9 @@ use super::validity::configuration_free;
 use super::{MbmProblem, MbmReport, MbmRow, joint_path_length, summarise};
 use crate::kinematics::{ArmInput, RobotModel};
 use crate::math::Real;
-use crate::plan::obstacles::resolve;
-use crate::plan::{Endpoint, Mode, PlanError, PlanRequest, PlanResult, execute};
-use crate::planning::RunControl;
+use crate::optimize::RunControl;
+use crate::pipeline::obstacles::resolve;
+use crate::pipeline::{Endpoint, Mode, PlanError, PlanRequest, PlanResult, execute};
 
 /// How the problems are planned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

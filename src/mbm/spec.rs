@@ -9,7 +9,7 @@ use crate::geometry::scene::from_planning_scene;
 use crate::geometry::solids::Split;
 use crate::kinematics::{ArmInput, RobotModel};
 use crate::limits::{MAX_COORDINATE_MM, MAX_MBM_PROBLEMS, MAX_OBSTACLES};
-use crate::plan::PlanError;
+use crate::pipeline::PlanError;
 
 /// Deadline of each plan of a benchmark when the spec gives none (ms).
 pub const DEFAULT_PROBLEM_DEADLINE_MS: u64 = 10_000;

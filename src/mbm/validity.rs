@@ -9,7 +9,7 @@ use parry3d_f64::shape::Ball;
 use crate::geometry::RobotBody;
 use crate::kinematics::RobotModel;
 use crate::math::Real;
-use crate::plan::obstacles::World;
+use crate::pipeline::obstacles::World;
 
 /// Distance (mm) below which a closest-solid query may stop: only the sign matters here.
 const SIGN_REACH_MM: Real = 1.0;

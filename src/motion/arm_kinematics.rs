@@ -2,7 +2,7 @@
 //! paper's Eqs. 1-3 for FK) or a URDF arm's chain (numerical IK). One interface for the
 //! endpoints, the point-mode follower and the LIN follower.
 
-use crate::kinematics::ik_robot::{FREE_JOINT, solve_robot, solve_robot_unlimited};
+use crate::kinematics::ik::robot::{FREE_JOINT, solve_robot, solve_robot_unlimited};
 use crate::kinematics::{ArmSpec, IkMethod, IkResult, JointLimit, KinematicsError, PlanRobot, ik, tool_pose};
 use crate::math::{Iso3, Real};
 

@@ -5,7 +5,7 @@ use serde_json::json;
 
 use super::MotionError;
 pub use super::arm_kinematics::Kinematics;
-use super::collision::CollisionModel;
+use crate::collision::model::CollisionModel;
 use crate::kinematics::UnreachableCode;
 use crate::math::{Iso3, Real, UnitQuat, Vec3};
 use crate::vocabulary::Endpoint;

@@ -1,12 +1,12 @@
 //! Why a motion could not be made: motion's own error, in its own words. The pipeline turns it
-//! into a [`crate::plan::PlanError`] (one `From` in `plan/`), which keeps the API's codes.
+//! into a [`crate::pipeline::PlanError`] (one `From` in `pipeline/`), which keeps the API's codes.
 
 use serde_json::Value;
 use thiserror::Error;
 
 use crate::kinematics::KinematicsError;
-use crate::planning::StopReason;
-use crate::planning::baseline::ParameterError;
+use crate::optimize::StopReason;
+use crate::optimize::baseline::ParameterError;
 
 /// A motion error, with the numbers the caller needs.
 #[derive(Debug, Clone, PartialEq, Error)]

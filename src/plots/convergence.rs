@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use super::PlotError;
 use super::style::{self, AXIS, CAPTION, LABEL};
 use crate::benchmark::BenchReport;
-use crate::plan::PlanResult;
+use crate::pipeline::PlanResult;
 
 /// Figure size (px).
 const SIZE: (u32, u32) = (1100, 1000);

@@ -7,7 +7,7 @@ use super::convergence::{bench_curves, bench_title};
 use super::{PlotError, convergence_svg, joints_svg, limits_arm, path_svg, plan_convergence_svg};
 use crate::benchmark::BenchReport;
 use crate::kinematics::ArmSpec;
-use crate::plan::PlanResult;
+use crate::pipeline::PlanResult;
 
 /// Writes `svg` to `dir/name`, creating `dir` when missing.
 fn write(dir: &Path, name: &str, svg: &str) -> Result<PathBuf, PlotError> {

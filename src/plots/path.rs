@@ -13,7 +13,7 @@ use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
 use crate::geometry::Sphere;
 use crate::geometry::obstacle::Built;
 use crate::math::Real;
-use crate::plan::{Mode, PathReport, PlanResult};
+use crate::pipeline::{Mode, PathReport, PlanResult};
 
 /// Figure size (px).
 const SIZE: (u32, u32) = (1300, 1400);

@@ -4,8 +4,8 @@
 #![allow(dead_code)]
 
 use eyrie::motion::{Trajectory, TrajectoryPoint};
-use eyrie::plan::{Mode, PathReport, PlanResult};
-use eyrie::planning::Algorithm;
+use eyrie::optimize::Algorithm;
+use eyrie::pipeline::{Mode, PathReport, PlanResult};
 
 /// One `<polyline>` of a figure: its stroke colour (`#RRGGBB`) and its points (px).
 #[derive(Debug)]

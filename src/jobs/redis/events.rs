@@ -3,46 +3,21 @@
 //! the streams themselves (subscribe first, then the snapshot, drop older revisions, poll as a
 //! fallback because pub/sub may drop messages).
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::Arc;
 use std::time::Duration;
 
 use futures_util::StreamExt;
 use tokio::sync::watch;
 
-use super::RedisJobs;
 use super::keys::{self, Record};
-use super::worker::Reason;
-use crate::jobs::backend::{BackendError, JobUpdates};
+use super::replica::RedisJobs;
+use super::running::Reason;
+use crate::jobs::backend_error::BackendError;
 use crate::jobs::model::JobId;
+use crate::jobs::model::JobUpdates;
 
 /// How often an event stream reads the job even without a notification.
 pub const POLL: Duration = Duration::from_millis(500);
-
-/// The watched jobs of this replica: a revision channel per job with an open event stream.
-#[derive(Default)]
-pub struct Hub {
-    watchers: Mutex<HashMap<JobId, watch::Sender<u64>>>,
-}
-
-impl Hub {
-    fn lock(&self) -> MutexGuard<'_, HashMap<JobId, watch::Sender<u64>>> {
-        self.watchers.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-    }
-
-    /// A receiver woken by every published revision of job `id`.
-    fn watch(&self, id: JobId) -> watch::Receiver<u64> {
-        let mut watchers = self.lock();
-        watchers.retain(|_, tx| tx.receiver_count() > 0);
-        watchers.entry(id).or_insert_with(|| watch::channel(0).0).subscribe()
-    }
-
-    fn notify(&self, id: JobId, revision: u64) {
-        if let Some(tx) = self.lock().get(&id) {
-            tx.send_replace(revision);
-        }
-    }
-}
 
 impl RedisJobs {
     fn on_message(&self, msg: &redis::Msg) {

@@ -3,13 +3,16 @@
 //! token-fenced Lua script, progress and cancel travel over pub/sub.
 
 pub mod events;
+mod hub;
 pub mod keys;
+mod replica;
+mod running;
 pub mod scripts;
 pub mod settings;
 pub mod worker;
 
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::Ordering;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
@@ -17,10 +20,13 @@ use redis::AsyncCommands;
 use redis::aio::{ConnectionManager, ConnectionManagerConfig};
 use tokio::sync::watch;
 
+use self::hub::Hub;
 use self::keys::Record;
+pub use self::replica::{RedisJobs, ReplicaStats};
+use self::replica::{encode, unavailable};
+use self::running::{Reason, Running};
 pub use self::settings::RedisSettings;
-use self::worker::Running;
-use super::backend::BackendError;
+use super::backend_error::BackendError;
 use super::model::{ErrorDetail, JobId, JobKind, JobStatus, JobView, now_ms};
 use super::pool::{SubmitError, WorkerPool};
 use super::runner::EnqueueError;
@@ -38,39 +44,6 @@ pub const START_TIMEOUT: Duration = Duration::from_secs(30);
 /// Fields of a job hash that a listing or a progress event shows (no result, spec or arm).
 const SUMMARY_FIELDS: [&str; 10] =
     ["status", "kind", "created", "started", "finished", "progress", "error", "replica", "attempt", "rev"];
-
-/// Counters of this replica, for `/metrics`.
-#[derive(Debug, Default)]
-pub struct ReplicaStats {
-    /// Runs stopped because their lease was lost (token stale, or no heartbeat for a lease).
-    pub leases_lost: AtomicU64,
-    /// Jobs this replica took over from another (reaped after their lease expired).
-    pub taken_over: AtomicU64,
-    /// Jobs handed back to the queue at shutdown.
-    pub handed_back: AtomicU64,
-}
-
-/// The Redis job backend of one replica.
-pub struct RedisJobs {
-    settings: RedisSettings,
-    client: redis::Client,
-    conn: ConnectionManager,
-    reader: ConnectionManager,
-    pool: Arc<WorkerPool>,
-    executor: Executor,
-    running: Mutex<HashMap<JobId, Running>>,
-    hub: events::Hub,
-    stats: ReplicaStats,
-    stopping: watch::Sender<bool>,
-}
-
-fn unavailable(e: &redis::RedisError) -> BackendError {
-    BackendError::Unavailable(e.to_string())
-}
-
-fn encode<T: serde::Serialize>(value: &T) -> Result<String, BackendError> {
-    serde_json::to_string(value).map_err(|e| BackendError::Internal(format!("encode: {e}")))
-}
 
 async fn manager(client: &redis::Client, response: Duration) -> redis::RedisResult<ConnectionManager> {
     let config = ConnectionManagerConfig::new()
@@ -114,7 +87,7 @@ impl RedisJobs {
             pool,
             executor,
             running: Mutex::new(HashMap::new()),
-            hub: events::Hub::default(),
+            hub: Hub::default(),
             stats: ReplicaStats::default(),
             stopping: watch::channel(false).0,
         });
@@ -256,7 +229,7 @@ impl RedisJobs {
             return Ok(None);
         }
         if let Some(run) = self.running().get(&id) {
-            run.stop(worker::Reason::Cancel);
+            run.stop(Reason::Cancel);
         }
         self.get(id).await
     }

@@ -3,15 +3,17 @@
 //! token-checked, take over expired leases (`XAUTOCLAIM`), hand work back at shutdown.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 use redis::streams::{StreamAutoClaimReply, StreamReadReply};
 use tokio::sync::{oneshot, watch};
 
-use super::{RedisJobs, keys, scripts, unavailable};
+use super::replica::{RedisJobs, unavailable};
+use super::running::{Reason, Running};
+use super::{keys, scripts};
 use crate::error_code::ErrorCode;
-use crate::jobs::backend::BackendError;
+use crate::jobs::backend_error::BackendError;
 use crate::jobs::model::{ErrorDetail, JobId, JobOutput, JobProgress, JobStatus, now_ms};
 use crate::jobs::runner::{JobContext, ProgressSink};
 use crate::jobs::spec::JobSpec;
@@ -22,45 +24,6 @@ pub const READ_BLOCK: Duration = Duration::from_millis(1000);
 pub const PROGRESS_WRITE: Duration = Duration::from_millis(200);
 /// Longest back-off between two attempts to reach Redis.
 const MAX_BACKOFF: Duration = Duration::from_secs(2);
-
-/// Why a run was stopped from outside its worker thread.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-pub enum Reason {
-    /// Nothing stopped it.
-    None = 0,
-    /// A client cancelled it.
-    Cancel = 1,
-    /// Its lease is gone: another replica may run it, so it writes nothing.
-    Lost = 2,
-    /// Shutdown: it goes back to the queue.
-    HandBack = 3,
-}
-
-/// A job running (or waiting for a worker) on this replica.
-#[derive(Clone, Default)]
-pub struct Running {
-    flag: Arc<AtomicBool>,
-    reason: Arc<AtomicU8>,
-    began: Arc<AtomicBool>,
-}
-
-impl Running {
-    /// Raises the cancel flag; the first reason given sticks.
-    pub fn stop(&self, reason: Reason) {
-        let _ = self.reason.compare_exchange(Reason::None as u8, reason as u8, Ordering::SeqCst, Ordering::SeqCst);
-        self.flag.store(true, Ordering::SeqCst);
-    }
-
-    fn reason(&self) -> Reason {
-        match self.reason.load(Ordering::SeqCst) {
-            1 => Reason::Cancel,
-            2 => Reason::Lost,
-            3 => Reason::HandBack,
-            _ => Reason::None,
-        }
-    }
-}
 
 fn job_of(entry: &redis::streams::StreamId) -> Option<JobId> {
     entry.get::<String>("id").and_then(|raw| uuid::Uuid::parse_str(&raw).ok())

@@ -1,0 +1,172 @@
+//! `/v1/arms`: the paper's arm (`GET /v1/arms/default`), the built-in models, and arms
+//! registered at run time (`PUT`, `GET`, `DELETE /v1/arms/{name}`), so that a cell controller
+//! sends its robot once and names it afterwards.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+use crate::api::AppState;
+use crate::api::arm_store::{ArmStoreError, MAX_ARMS};
+use crate::api::errors::api_error::ApiError;
+use crate::api::http::json::ApiJson;
+use crate::kinematics::robot::builtin::{BUILTIN_ARMS, builtin};
+use crate::kinematics::{ArmInput, ArmSpec, KinematicsError, RobotModel};
+use crate::pipeline::PlanError;
+
+/// The default arm: the paper's Table 1, read as standard D-H, with its limits.
+#[utoipa::path(get, path = "/v1/arms/default", tag = "kinematics", security(("bearer" = [])), responses(
+        (status = 200, description = "The default arm", body = ArmSpec),
+        crate::api::errors::responses::Read))]
+pub async fn default_arm() -> Json<ArmSpec> {
+    Json(ArmSpec::paper())
+}
+
+/// What an arm is, in short.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ArmSummary {
+    /// The name it is known by.
+    pub name: String,
+    /// `builtin` or `registered`.
+    pub source: String,
+    /// `dh` or `urdf`.
+    pub kind: String,
+    /// Joints of the planning chain.
+    pub dof: usize,
+    /// Their names, base first.
+    pub joint_names: Vec<String>,
+    /// Links that carry collision geometry.
+    pub collision_links: Vec<String>,
+    /// Link pairs checked for self-collision.
+    pub self_collision_pairs: usize,
+}
+
+/// An arm and its description.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ArmView {
+    /// The summary.
+    pub summary: ArmSummary,
+    /// The arm as stored (a D-H arm or a URDF robot).
+    pub arm: ArmInput,
+}
+
+/// Every known arm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ArmList {
+    /// Built-in arms first, then registered ones by name.
+    pub arms: Vec<ArmSummary>,
+    /// Most arms that may be registered.
+    pub max_registered: usize,
+}
+
+fn summary(name: &str, source: &str, arm: &ArmInput, robot: &RobotModel) -> ArmSummary {
+    ArmSummary {
+        name: name.to_owned(),
+        source: source.to_owned(),
+        kind: if matches!(arm, ArmInput::Urdf(_)) { "urdf" } else { "dh" }.to_owned(),
+        dof: robot.dof(),
+        joint_names: match arm {
+            ArmInput::Urdf(_) => robot.joint_names(),
+            _ => arm.dh().map(|a| a.joint_names()).unwrap_or_default(),
+        },
+        collision_links: robot.links.iter().filter(|l| !l.shapes.is_empty()).map(|l| l.name.clone()).collect(),
+        self_collision_pairs: robot.self_pairs.len(),
+    }
+}
+
+fn invalid(e: KinematicsError) -> ApiError {
+    ApiError::from(PlanError::from(e))
+}
+
+fn store_error(e: &ArmStoreError) -> ApiError {
+    match e {
+        ArmStoreError::BadName(m) => ApiError::invalid("name", m.clone()),
+        other => ApiError::invalid("arm", other.to_string()),
+    }
+}
+
+fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
+    let (arm, source) = match builtin(name) {
+        Some(dh) => (ArmInput::Dh(dh), "builtin"),
+        None => {
+            (state.arms.get(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?, "registered")
+        }
+    };
+    let robot = arm.robot().map_err(invalid)?;
+    Ok(ArmView { summary: summary(name, source, &arm, &robot), arm })
+}
+
+/// Lists the built-in and the registered arms.
+#[utoipa::path(get, path = "/v1/arms", tag = "arms", security(("bearer" = [])), responses(
+        (status = 200, description = "Every arm", body = ArmList),
+        crate::api::errors::responses::Read))]
+pub async fn list(State(state): State<AppState>) -> Result<Json<ArmList>, ApiError> {
+    let mut arms = Vec::new();
+    for name in BUILTIN_ARMS {
+        arms.push(view(&state, name)?.summary);
+    }
+    for (name, _) in state.arms.all() {
+        arms.push(view(&state, &name)?.summary);
+    }
+    Ok(Json(ArmList { arms, max_registered: MAX_ARMS }))
+}
+
+/// One arm by name: built in (`paper`, `ur5`, `ur5e`, `ur10e`) or registered.
+#[utoipa::path(get, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
+    params(("name" = String, Path, description = "Arm name", example = "ur5")),
+    responses(
+        (status = 200, description = "The arm", body = ArmView),
+        crate::api::errors::responses::ReadOne))]
+pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) -> Result<Json<ArmView>, ApiError> {
+    view(&state, &name).map(Json)
+}
+
+/// Registers (or replaces) an arm: a D-H arm or a URDF robot, checked as a request's `arm` is.
+#[utoipa::path(put, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
+    params(("name" = String, Path, description = "1 to 64 of A-Z a-z 0-9 _ - . (not a built-in name)", example = "cell-1")),
+    request_body = ArmInput,
+    responses(
+        (status = 200, description = "Replaced", body = ArmSummary),
+        (status = 201, description = "Registered", body = ArmSummary),
+        crate::api::errors::responses::Register))]
+pub async fn put(
+    State(state): State<AppState>,
+    Path(name): Path<String>,
+    ApiJson(arm): ApiJson<ArmInput>,
+) -> Result<(StatusCode, Json<ArmSummary>), ApiError> {
+    crate::api::arm_store::check_name(&name).map_err(|e| store_error(&e))?;
+    if let ArmInput::Name(other) = &arm {
+        return Err(ApiError::invalid("arm", format!("register a D-H arm or a URDF robot, not a name (\"{other}\")")));
+    }
+    let checked = arm.clone();
+    let robot = state.on_pool(move || checked.robot()).await?.map_err(invalid)?;
+    let summary = summary(&name, "registered", &arm, &robot);
+    let replaced = state.arms.put(&name, arm).map_err(|e| store_error(&e))?;
+    Ok((if replaced { StatusCode::OK } else { StatusCode::CREATED }, Json(summary)))
+}
+
+/// Removes a registered arm.
+#[utoipa::path(delete, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
+    params(("name" = String, Path, description = "Arm name", example = "cell-1")),
+    responses(
+        (status = 204, description = "Removed"),
+        crate::api::errors::responses::Remove))]
+pub async fn delete(State(state): State<AppState>, Path(name): Path<String>) -> Result<StatusCode, ApiError> {
+    if builtin(&name).is_some() {
+        return Err(ApiError::invalid("name", format!("\"{name}\" is a built-in arm and cannot be removed")));
+    }
+    if state.arms.delete(&name) {
+        Ok(StatusCode::NO_CONTENT)
+    } else {
+        Err(ApiError::not_found(format!("no registered arm called `{name}`")))
+    }
+}
+
+/// `GET /v1/arms/default`, `GET /v1/arms`, `GET|PUT|DELETE /v1/arms/{name}`.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(default_arm)).routes(routes!(list)).routes(routes!(get_one, put, delete))
+}

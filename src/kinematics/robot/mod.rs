@@ -1,0 +1,19 @@
+//! The robot description: the D-H table ([`arm`]) or a URDF/SRDF with STL meshes, the general
+//! serial chain with its forward kinematics, the request's arm input, and the built-in models.
+
+pub mod arm;
+pub mod arm_input;
+pub mod builtin;
+pub mod cache;
+pub mod chain;
+pub mod fk;
+pub mod frame;
+pub mod from_dh;
+pub mod from_urdf;
+pub mod jacobian;
+pub mod model;
+pub mod plan_robot;
+pub mod srdf;
+pub mod stl;
+pub mod tool_shapes;
+pub mod urdf;

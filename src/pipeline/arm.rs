@@ -1,0 +1,184 @@
+//! Arm mode in the pipeline: resolve the joint endpoints, plan a certified joint path
+//! ([`crate::motion::search::arm_plan`]), time it, verify it and build the [`PlanResult`].
+
+use std::time::Instant;
+
+use serde_json::json;
+
+use super::validated::Validated;
+use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
+use crate::collision::model::CollisionModel;
+use crate::kinematics::{ArmSpec, RobotModel};
+use crate::math::Real;
+use crate::motion::delivery::deliver::deliver_certified;
+use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
+use crate::motion::search::arm_plan::{ArmSettings, plan_arm};
+use crate::optimize::RunControl;
+
+/// Tool positions (mm) along the joint polyline `joints` (rad), about one per `step_mm`.
+pub fn tool_points(model: &CollisionModel, joints: &[Vec<Real>], step_mm: Real) -> Vec<[Real; 3]> {
+    let mut pts = Vec::new();
+    let mut out = Vec::new();
+    for (e, w) in joints.windows(2).enumerate() {
+        let a = model.tool_point(&w[0], &mut pts);
+        let b = model.tool_point(&w[1], &mut pts);
+        let steps = ((a.distance(b) / step_mm).ceil() as usize).clamp(1, 1000) * 4;
+        for k in usize::from(e > 0)..=steps {
+            let t = k as Real / steps as Real;
+            let q: Vec<Real> = w[0].iter().zip(&w[1]).map(|(x, y)| x + t * (y - x)).collect();
+            out.push(model.tool_point(&q, &mut pts).to_array());
+        }
+    }
+    out
+}
+
+/// Step (mm) of [`tool_points`] for the reported tool-path length of a joint path: chords of
+/// about a quarter of it (5 mm) measure the tool's arc within a few µm per metre, at a tenth of
+/// the forward kinematics of a 2 mm step.
+pub const REPORT_STEP_MM: Real = 20.0;
+
+/// Length of the polyline `points` (mm).
+pub fn polyline_length(points: &[[Real; 3]]) -> Real {
+    points.windows(2).map(|w| (0..3).map(|k| (w[1][k] - w[0][k]).powi(2)).sum::<Real>().sqrt()).sum()
+}
+
+/// The report of a certified joint path: tool points at the waypoints, the tool's arc length.
+fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance: Real, free: bool) -> PathReport {
+    let mut pts = Vec::new();
+    PathReport {
+        points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
+        length: polyline_length(&tool_points(model, joints, REPORT_STEP_MM)),
+        min_clearance: min_clearance.is_finite().then_some(min_clearance),
+        collision_free: free,
+        joints: Some(joints.to_vec()),
+    }
+}
+
+pub(super) fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
+    let mut arm = valid.arm.clone();
+    // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.
+    if request.arm.is_none()
+        && let Some(r) = request.scenario.as_deref().and_then(crate::scenarios::find).and_then(|s| s.link_radius)
+    {
+        arm.link_radius = r;
+    }
+    arm
+}
+
+/// The kinematics of `valid`'s arm: its URDF chain, else the D-H `arm`.
+pub(super) fn kinematics<'a>(valid: &'a Validated, arm: &'a ArmSpec) -> Kinematics<'a> {
+    match valid.robot.as_ref() {
+        Some(r) => Kinematics::Robot(r),
+        None => Kinematics::Dh(arm),
+    }
+}
+
+/// The collision model of every motion, as arm mode checks it: a URDF arm's bodies, else the
+/// D-H capsules and tool shapes; with the arm's self pairs when `self_collision` (the default).
+pub(super) fn motion_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
+    match valid.robot.as_ref() {
+        Some(r) => CollisionModel::from_robot(r.model(), &valid.obstacles, request.clearance, request.self_collision),
+        None => CollisionModel::for_arm(arm, &valid.obstacles, request.clearance, request.self_collision),
+    }
+    .with_solids(valid.solids.clone())
+}
+
+/// Refuses a start or goal in which the arm's links overlap (pairs of the robot model: for
+/// [`RobotModel::from_dh`] not on one link, not on links joined by one joint; for a URDF arm
+/// also not SRDF-disabled).
+pub(super) fn check_self_collision(robot: &RobotModel, start: &[Real], goal: &[Real]) -> Result<(), PlanError> {
+    for (endpoint, q) in [("start", start), ("goal", goal)] {
+        if let Some(c) = robot.self_distance(q).filter(|c| c.distance < 0.0) {
+            return Err(PlanError::SelfCollision { endpoint, link: c.link, other: c.other, depth: -c.distance });
+        }
+    }
+    Ok(())
+}
+
+/// Plans `request` in arm mode.
+pub fn plan_arm_mode(
+    request: &PlanRequest,
+    valid: &Validated,
+    control: &mut RunControl<'_>,
+    started: Instant,
+    deadline: Option<Instant>,
+) -> Result<PlanResult, PlanError> {
+    let arm = arm_for(request, valid);
+    let robot = valid.robot.as_ref();
+    let model = motion_model(request, valid, &arm);
+    let kin = kinematics(valid, &arm);
+    let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
+    let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
+    let goal = resolve_joints(kin, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(kin, &start)))?;
+    super::size::check_samples(request, &arm, &start, &goal)?;
+    if request.self_collision {
+        match robot {
+            Some(r) => check_self_collision(r.model(), &start, &goal)?,
+            None => check_self_collision(&RobotModel::from_dh(&arm), &start, &goal)?,
+        }
+    }
+    let settings = ArmSettings {
+        algorithm: request.algorithm,
+        population: request.population,
+        iterations: request.iterations,
+        waypoints: request.waypoints,
+        seed: request.seed,
+        deadline: deadline.zip(request.deadline_ms),
+        refine: request.refine,
+    };
+    let plan = plan_arm(&arm, &model, &start, &goal, &settings, control)?;
+    let delivered = deliver_certified(
+        &arm,
+        &model,
+        &plan.joints,
+        plan.min_clearance,
+        (request.velocity_scaling, request.acceleration_scaling, request.dt),
+    )
+    .map_err(|message| PlanError::PlanningFailed {
+        details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
+        message,
+    })?;
+    let mut warnings = Vec::new();
+    if delivered.dt > request.dt {
+        warnings.push(super::Warning {
+            code: "DT_INCREASED".into(),
+            message: format!(
+                "the sample period grew from {} s to {:.6} s to keep within {} samples",
+                request.dt,
+                delivered.dt,
+                crate::limits::MAX_TRAJECTORY_POINTS
+            ),
+            details: json!({ "dt": request.dt, "dt_used": delivered.dt }),
+        });
+    }
+    let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
+    let optimizer_path = if plan.optimizer_joints == plan.joints && plan.optimizer_free {
+        PathReport {
+            min_clearance: plan.optimizer_min_clearance.is_finite().then_some(plan.optimizer_min_clearance),
+            ..path.clone()
+        }
+    } else {
+        joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free)
+    };
+    Ok(PlanResult {
+        algorithm: request.algorithm,
+        seed: request.seed,
+        mode: Mode::Arm,
+        // Eq. (28) on the optimiser's own path: L + collision·L with collision 0 (certified).
+        fitness: optimizer_path.length,
+        optimizer_path,
+        path,
+        convergence: plan.curve,
+        evaluations: plan.evaluations,
+        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        trajectory: Some(delivered.trajectory),
+        tool_path: Some(delivered.tool_path),
+        warnings,
+        obstacles: valid.obstacles.clone(),
+        jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
+        refine_evaluations: 0,
+        shapes: Vec::new(),
+        segments: None,
+        details: Some(plan.details),
+    })
+}

@@ -1,0 +1,26 @@
+//! The pipeline: plan request JSON → validated problem → optimiser → path → joint trajectory →
+//! plan result. The only module that knows every stage.
+
+pub mod arm;
+pub mod error;
+pub mod execute;
+pub mod limits;
+pub mod lin;
+pub mod motion_step;
+pub mod obstacles;
+pub mod request;
+pub mod result;
+pub mod segment;
+pub mod sequence;
+pub mod size;
+pub mod spec;
+pub mod validate;
+pub mod validated;
+
+pub use crate::vocabulary::{Endpoint, Mode, Warning};
+pub use error::PlanError;
+pub use execute::{execute, execute_spec};
+pub use limits::JointRateLimits;
+pub use request::{Bounds, Motion, PlanRequest, Segment};
+pub use result::{PathReport, PlanResult, SegmentReport};
+pub use spec::PlanSpec;

@@ -1,0 +1,35 @@
+//! A plan request after validation: everything resolved and checked, the only form the
+//! pipeline's later stages read.
+
+use super::{Bounds, Endpoint, Mode};
+use crate::geometry::{Solids, Sphere};
+use crate::kinematics::{ArmSpec, PlanRobot};
+use crate::math::Real;
+
+/// A request after validation: everything resolved and checked.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Validated {
+    /// The mode to plan in.
+    pub mode: Mode,
+    /// The arm (the paper's when the request has none).
+    pub arm: ArmSpec,
+    /// The endpoints as given (after the scenario's defaults).
+    pub start: Endpoint,
+    /// See `start`.
+    pub goal: Endpoint,
+    /// Tool position of the start (mm): the position, or FK of the joints.
+    pub start_point: [Real; 3],
+    /// Tool position of the goal (mm).
+    pub goal_point: [Real; 3],
+    /// The spheres.
+    pub obstacles: Vec<Sphere>,
+    /// The search box, when the request sets one.
+    pub bounds: Option<Bounds>,
+    /// Every non-sphere obstacle (request order: `obstacles`, then the planning scene's).
+    pub solids: Solids,
+    /// Fields of `planning_scene` that were accepted but not used.
+    pub scene_ignored: Vec<String>,
+    /// The URDF arm, when the request's `arm` is one (`arm` then carries its limits only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<PlanRobot>,
+}
