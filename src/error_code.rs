@@ -70,7 +70,7 @@ impl ErrorCode {
 pub struct ErrorDetail {
     /// Machine-readable code.
     pub code: ErrorCode,
-    /// What went wrong, for humans; a long quoted input is cut (`crate::bounded_text`).
+    /// What went wrong, for humans; a long quoted input is cut (`jobs::bounded_text`).
     #[serde(serialize_with = "crate::bounded_text::serialize")]
     pub message: String,
     /// JSON path of the request field at fault, e.g. `obstacles[2].radius`.

@@ -111,10 +111,16 @@ async fn every_documented_operation_is_routed() {
 /// `#[utoipa::path]` handler must be in a list (the document has one operation per handler).
 #[test]
 fn every_routed_handler_is_documented() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src").join("api");
+    let mut dirs = vec![PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src").join("api")];
+    let mut files = Vec::new();
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).expect("src/api") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() { dirs.push(path) } else { files.push(path) }
+        }
+    }
     let mut handlers = 0;
-    for entry in std::fs::read_dir(&dir).expect("src/api") {
-        let path = entry.expect("an entry").path();
+    for path in files {
         let text = std::fs::read_to_string(&path).expect("readable").replace("OpenApiRouter::new()", "");
         for bypass in [".route(\"", ".route_service(", ".nest(", ".nest_service(", "Router::new()"] {
             assert!(!text.contains(bypass), "{} adds a route outside the document with `{bypass}`", path.display());

@@ -108,22 +108,23 @@ fn shipped_code(text: &str) -> String {
     let mut lines = text.lines().peekable();
     while let Some(line) = lines.next() {
         let trimmed = line.trim_start();
-        if trimmed.starts_with("#[cfg(test)]") {
-            if let Some(next) = lines.peek() {
+        if trimmed.starts_with("#[cfg(test)]")
+            && let Some(next) = lines.peek()
+            && {
                 let next = next.trim_start();
-                if (next.starts_with("mod ") || next.starts_with("pub mod ")) && next.ends_with('{') {
-                    let indent = lines.peek().map_or(0, |l| l.len() - l.trim_start().len());
-                    lines.next();
-                    // Skip to the module's closing brace at the same indentation (rustfmt's layout).
-                    for inner in lines.by_ref() {
-                        let ind = inner.len() - inner.trim_start().len();
-                        if ind == indent && inner.trim_start().starts_with('}') {
-                            break;
-                        }
-                    }
-                    continue;
+                (next.starts_with("mod ") || next.starts_with("pub mod ")) && next.ends_with('{')
+            }
+        {
+            let indent = lines.peek().map_or(0, |l| l.len() - l.trim_start().len());
+            lines.next();
+            // Skip to the module's closing brace at the same indentation (rustfmt's layout).
+            for inner in lines.by_ref() {
+                let ind = inner.len() - inner.trim_start().len();
+                if ind == indent && inner.trim_start().starts_with('}') {
+                    break;
                 }
             }
+            continue;
         }
         if trimmed.starts_with("//") {
             continue;
@@ -161,7 +162,7 @@ fn paths_in(code: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
         }
         let word: String = chars[start..i].iter().collect();
         let rooted = matches!(word.as_str(), "crate" | "self" | "super") || children.contains(&word);
-        if !rooted || !(i + 1 < chars.len() && chars[i] == ':' && chars[i + 1] == ':') {
+        if !(rooted && i + 1 < chars.len() && chars[i] == ':' && chars[i + 1] == ':') {
             continue;
         }
         let (paths, end) = parse_tail(&chars, i, vec![word]);
@@ -286,19 +287,18 @@ impl Graph {
                     continue;
                 };
                 for path in paths_in(body, &children) {
-                    if let (Some(last), Some(abs)) = (path.last(), absolute(module, &path, &children)) {
-                        if last != "*" {
-                            names.insert(last.clone(), abs);
-                        }
+                    if let (Some(last), Some(abs)) = (path.last(), absolute(module, &path, &children))
+                        && last != "*"
+                    {
+                        names.insert(last.clone(), abs);
                     }
                 }
                 // `pub use x::y as z` names `z`.
-                if let Some((_, alias)) = body.rsplit_once(" as ") {
-                    if let Some(path) = paths_in(body, &children).last() {
-                        if let Some(abs) = absolute(module, path, &children) {
-                            names.insert(alias.trim().to_owned(), abs);
-                        }
-                    }
+                if let Some((_, alias)) = body.rsplit_once(" as ")
+                    && let Some(path) = paths_in(body, &children).last()
+                    && let Some(abs) = absolute(module, path, &children)
+                {
+                    names.insert(alias.trim().to_owned(), abs);
                 }
             }
             reexports.insert(module.clone(), names);
