@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::benchmark::{BenchProgress, BenchSpec, run_bench};
-use crate::planning::Algorithm;
+use crate::optimize::Algorithm;
 
 /// How `eyrie bench` prints the table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -105,10 +105,10 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         }
     }
     match args.format {
-        BenchFormat::Markdown => super::print_text(report.to_markdown().trim_end()),
-        BenchFormat::Csv => super::print_text(report.to_csv().trim_end()),
+        BenchFormat::Markdown => super::output::print_text(report.to_markdown().trim_end()),
+        BenchFormat::Csv => super::output::print_text(report.to_csv().trim_end()),
         BenchFormat::Json => match report.rows_json() {
-            Ok(json) => super::print_text(&json),
+            Ok(json) => super::output::print_text(&json),
             Err(e) => {
                 super::CliError::new(crate::error_code::ErrorCode::Internal, format!("could not encode the table: {e}"))
                     .report()

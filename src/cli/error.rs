@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use crate::api::{ApiError, ErrorBody};
 use crate::error_code::{ErrorCode, ErrorDetail};
-use crate::plan::PlanError;
+use crate::pipeline::PlanError;
 
 /// Exit status of a failed verb (a bad argument, or a request that cannot be met).
 pub const EXIT_FAILED: u8 = 2;

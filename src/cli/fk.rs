@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use super::arm::ArmArg;
 use super::error::CliError;
-use crate::api::kinematics::{FkResponse, fk_answer};
+use crate::api::routes::kinematics::{FkResponse, fk_answer};
 use crate::math::Real;
 
 /// The API request field a number-list flag fills (`--seed-joints` → the IK request's `seed`).
@@ -56,7 +56,7 @@ pub struct FkArgs {
 /// Runs `eyrie fk`.
 pub fn run(args: &FkArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
+        Ok(out) => super::output::print_json(&out),
         Err(e) => e.report(),
     }
 }

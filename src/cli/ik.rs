@@ -7,10 +7,10 @@ use std::process::ExitCode;
 use super::arm::ArmArg;
 use super::error::CliError;
 use super::fk::parse_numbers;
-use crate::api::kinematics::{IkAsk, PoseInput, ik_answer};
+use crate::api::routes::kinematics::{IkAsk, PoseInput, ik_answer};
 use crate::kinematics::IkResult;
+use crate::kinematics::ik::numeric::NumericOptions;
 use crate::kinematics::ik::{IkMethod, IkVariants};
-use crate::kinematics::ik_numeric::NumericOptions;
 
 /// Arguments of `eyrie ik` (the fields of the API's `IkRequest`, plus the random seed).
 #[derive(Debug, clap::Args)]
@@ -58,7 +58,7 @@ fn parse_random_seed(text: &str) -> Result<u64, String> {
 /// Runs `eyrie ik`.
 pub fn run(args: &IkArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
+        Ok(out) => super::output::print_json(&out),
         Err(e) => e.report(),
     }
 }

@@ -86,7 +86,7 @@ pub fn run(args: &MbmArgs) -> ExitCode {
     };
     let robot = match arm.robot() {
         Ok(robot) => robot,
-        Err(e) => return super::CliError::from(crate::plan::PlanError::from(e)).report(),
+        Err(e) => return super::CliError::from(crate::pipeline::PlanError::from(e)).report(),
     };
     let joints = robot.joint_names();
     let mut problems: Vec<MbmProblem> = Vec::new();
@@ -113,7 +113,7 @@ pub fn run(args: &MbmArgs) -> ExitCode {
         Err(e) => return super::CliError::from(e).report(),
     };
     match args.format {
-        MbmFormat::Markdown => super::print_text(report.to_markdown().trim_end()),
-        MbmFormat::Json => super::print_json(&report),
+        MbmFormat::Markdown => super::output::print_text(report.to_markdown().trim_end()),
+        MbmFormat::Json => super::output::print_json(&report),
     }
 }

@@ -8,13 +8,12 @@ pub mod fk;
 pub mod healthcheck;
 pub mod ik;
 pub mod mbm;
+pub mod output;
 pub mod plan;
 pub mod serve;
 pub mod workspace;
 
 use std::process::ExitCode;
-
-use crate::error_code::ErrorCode;
 
 pub use args::{Cli, Command};
 pub use error::CliError;
@@ -40,24 +39,5 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Mbm(args) => mbm::run(&args),
-    }
-}
-
-/// Prints `value` as pretty JSON on stdout.
-pub fn print_json<T: serde::Serialize>(value: &T) -> ExitCode {
-    match serde_json::to_string_pretty(value) {
-        Ok(s) => print_text(&s),
-        Err(e) => CliError::new(ErrorCode::Internal, format!("could not encode the result: {e}")).report(),
-    }
-}
-
-/// Writes `text` and a newline to stdout; a closed pipe (`eyrie fk | head`) is not an error.
-pub fn print_text(text: &str) -> ExitCode {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match writeln!(out, "{text}").and_then(|()| out.flush()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => CliError::new(ErrorCode::Internal, format!("could not write the result: {e}")).report(),
     }
 }

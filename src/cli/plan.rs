@@ -9,8 +9,8 @@ use std::io::Read;
 use std::process::ExitCode;
 
 use super::error::CliError;
-use crate::plan::{PlanError, PlanRequest, execute};
-use crate::planning::RunControl;
+use crate::optimize::RunControl;
+use crate::pipeline::{PlanError, PlanRequest, execute};
 
 /// Arguments of `eyrie plan`.
 #[derive(Debug, clap::Args)]
@@ -64,9 +64,9 @@ fn output(args: &PlanArgs) -> Result<ExitCode, CliError> {
         let Some(trajectory) = &result.trajectory else {
             return Err(CliError::invalid("trajectory_csv", "the plan has no trajectory, so no CSV was written"));
         };
-        std::fs::write(file, crate::motion::export::to_csv(trajectory))
+        std::fs::write(file, crate::motion::delivery::export::to_csv(trajectory))
             .map_err(|e| CliError::invalid("trajectory_csv", format!("{}: {e}", file.display())))?;
         eprintln!("eyrie: wrote {}", file.display());
     }
-    Ok(super::print_json(&result))
+    Ok(super::output::print_json(&result))
 }

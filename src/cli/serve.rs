@@ -10,8 +10,8 @@ use clap::ValueEnum;
 use tracing_subscriber::EnvFilter;
 
 use super::error::{CliError, from_flag_message};
-use crate::api::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
-use crate::api::state::{
+use crate::api::http::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
+use crate::api::http::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
     DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
 };

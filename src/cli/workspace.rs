@@ -7,8 +7,8 @@ use std::process::ExitCode;
 use super::arm::ArmArg;
 use super::error::CliError;
 use super::fk::parse_numbers;
-use crate::api::kinematics::{WorkspaceRequest, workspace_arm};
-use crate::kinematics::arm_input::planning_arm;
+use crate::api::routes::kinematics::{WorkspaceRequest, workspace_arm};
+use crate::kinematics::robot::arm_input::planning_arm;
 use crate::kinematics::workspace::{DEFAULT_WORKSPACE_SAMPLES, WorkspaceReport, sweep};
 use crate::limits::MAX_WORKSPACE_SAMPLES;
 
@@ -33,15 +33,15 @@ pub struct WorkspaceArgs {
 /// Runs `eyrie workspace`.
 pub fn run(args: &WorkspaceArgs) -> ExitCode {
     match output(args) {
-        Ok(out) => super::print_json(&out),
+        Ok(out) => super::output::print_json(&out),
         Err(e) => e.report(),
     }
 }
 
 fn output(args: &WorkspaceArgs) -> Result<WorkspaceReport, CliError> {
-    let arm = planning_arm(args.arm.input()?.as_ref()).map_err(crate::plan::PlanError::from)?;
+    let arm = planning_arm(args.arm.input()?.as_ref()).map_err(crate::pipeline::PlanError::from)?;
     let point = args.point.as_deref().map(|s| parse_numbers("point", s, 3).map(|p| [p[0], p[1], p[2]])).transpose()?;
     let request = WorkspaceRequest { arm: Some(arm), samples: Some(args.samples), seed: args.seed, point };
     let arm = workspace_arm(&request)?;
-    sweep(&arm, args.samples, args.seed, point).map_err(|e| CliError::from(crate::plan::PlanError::from(e)))
+    sweep(&arm, args.samples, args.seed, point).map_err(|e| CliError::from(crate::pipeline::PlanError::from(e)))
 }
