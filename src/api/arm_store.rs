@@ -1,8 +1,14 @@
-//! Arms registered at run time (`PUT /v1/arms/{name}`), in memory, bounded in number and size.
+//! Arms registered at run time (`PUT /v1/arms/{name}`), bounded in number and size: in this
+//! process's memory by default (lost on restart, unknown to other replicas), or with
+//! `--store redis://...` in Redis, shared by every replica and kept across restarts. An arm is
+//! stored as registered; a replica keeps the last revision it read of each name, so a plan
+//! reads only the revision number from Redis while the arm is unchanged. A job captures its
+//! arm by value when it is accepted, so replacing an arm never changes a job already accepted.
 
 use std::collections::BTreeMap;
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
+use crate::jobs::redis::arms::{PutOutcome, RedisArms};
 use crate::kinematics::ArmInput;
 use crate::kinematics::builtin::BUILTIN_ARMS;
 
@@ -25,12 +31,28 @@ pub enum ArmStoreError {
     /// The arm is too large.
     #[error("the arm is {0} bytes as JSON, more than the {MAX_ARM_BYTES} allowed")]
     TooLarge(usize),
+    /// The shared store (Redis) did not answer.
+    #[error("the arm store is unreachable: {0}")]
+    Unavailable(String),
+}
+
+/// Where the arms live.
+#[derive(Debug)]
+enum Backend {
+    Memory(Mutex<BTreeMap<String, ArmInput>>),
+    Redis { redis: RedisArms, seen: Mutex<BTreeMap<String, (u64, Arc<ArmInput>)>> },
 }
 
 /// The registered arms by name.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct ArmStore {
-    arms: Mutex<BTreeMap<String, ArmInput>>,
+    backend: Backend,
+}
+
+impl Default for ArmStore {
+    fn default() -> Self {
+        Self { backend: Backend::Memory(Mutex::default()) }
+    }
 }
 
 /// Checks a name for registration.
@@ -47,43 +69,126 @@ pub fn check_name(name: &str) -> Result<(), ArmStoreError> {
     Ok(())
 }
 
+fn down(e: &redis::RedisError) -> ArmStoreError {
+    ArmStoreError::Unavailable(e.to_string())
+}
+
 impl ArmStore {
+    /// Arms in Redis (`--store redis://...`).
+    pub fn redis(redis: RedisArms) -> Self {
+        Self { backend: Backend::Redis { redis, seen: Mutex::default() } }
+    }
+
+    /// True when the arms live in a shared store.
+    pub fn is_shared(&self) -> bool {
+        matches!(self.backend, Backend::Redis { .. })
+    }
+
     /// Stores `arm` (already validated) under `name`; true when it replaced one.
-    pub fn put(&self, name: &str, arm: ArmInput) -> Result<bool, ArmStoreError> {
+    pub async fn put(&self, name: &str, arm: ArmInput) -> Result<bool, ArmStoreError> {
         check_name(name)?;
-        let size = serde_json::to_vec(&arm).map_or(usize::MAX, |v| v.len());
-        if size > MAX_ARM_BYTES {
-            return Err(ArmStoreError::TooLarge(size));
+        let json = serde_json::to_string(&arm).map_err(|e| ArmStoreError::Unavailable(e.to_string()))?;
+        if json.len() > MAX_ARM_BYTES {
+            return Err(ArmStoreError::TooLarge(json.len()));
         }
-        let mut arms = self.arms.lock().unwrap_or_else(PoisonError::into_inner);
-        if !arms.contains_key(name) && arms.len() >= MAX_ARMS {
-            return Err(ArmStoreError::Full);
+        match &self.backend {
+            Backend::Memory(arms) => {
+                let mut arms = arms.lock().unwrap_or_else(PoisonError::into_inner);
+                if !arms.contains_key(name) && arms.len() >= MAX_ARMS {
+                    return Err(ArmStoreError::Full);
+                }
+                Ok(arms.insert(name.to_owned(), arm).is_some())
+            }
+            Backend::Redis { redis, .. } => match redis.put(name, &json, MAX_ARMS).await.map_err(|e| down(&e))? {
+                PutOutcome::Added => Ok(false),
+                PutOutcome::Replaced => Ok(true),
+                PutOutcome::Full => Err(ArmStoreError::Full),
+            },
         }
-        Ok(arms.insert(name.to_owned(), arm).is_some())
     }
 
     /// The arm registered as `name`.
-    pub fn get(&self, name: &str) -> Option<ArmInput> {
-        self.arms.lock().unwrap_or_else(PoisonError::into_inner).get(name).cloned()
+    pub async fn get(&self, name: &str) -> Result<Option<ArmInput>, ArmStoreError> {
+        match &self.backend {
+            Backend::Memory(arms) => Ok(arms.lock().unwrap_or_else(PoisonError::into_inner).get(name).cloned()),
+            Backend::Redis { redis, seen } => {
+                let Some(rev) = redis.revision(name).await.map_err(|e| down(&e))? else { return Ok(None) };
+                let cached = seen.lock().unwrap_or_else(PoisonError::into_inner).get(name).cloned();
+                if let Some((r, arm)) = cached
+                    && r == rev
+                {
+                    return Ok(Some((*arm).clone()));
+                }
+                let Some((rev, json)) = redis.get(name).await.map_err(|e| down(&e))? else { return Ok(None) };
+                let arm: ArmInput = serde_json::from_str(&json).map_err(|e| {
+                    ArmStoreError::Unavailable(format!("arm \"{name}\" in the store is unreadable: {e}"))
+                })?;
+                let mut seen = seen.lock().unwrap_or_else(PoisonError::into_inner);
+                seen.insert(name.to_owned(), (rev, Arc::new(arm.clone())));
+                Ok(Some(arm))
+            }
+        }
     }
 
     /// Removes `name`; true when it was there.
-    pub fn delete(&self, name: &str) -> bool {
-        self.arms.lock().unwrap_or_else(PoisonError::into_inner).remove(name).is_some()
+    pub async fn delete(&self, name: &str) -> Result<bool, ArmStoreError> {
+        match &self.backend {
+            Backend::Memory(arms) => Ok(arms.lock().unwrap_or_else(PoisonError::into_inner).remove(name).is_some()),
+            Backend::Redis { redis, seen } => {
+                seen.lock().unwrap_or_else(PoisonError::into_inner).remove(name);
+                redis.delete(name).await.map_err(|e| down(&e))
+            }
+        }
     }
 
     /// Every registered arm, by name.
-    pub fn all(&self) -> Vec<(String, ArmInput)> {
-        self.arms.lock().unwrap_or_else(PoisonError::into_inner).iter().map(|(k, v)| (k.clone(), v.clone())).collect()
+    pub async fn all(&self) -> Result<Vec<(String, ArmInput)>, ArmStoreError> {
+        match &self.backend {
+            Backend::Memory(arms) => Ok(arms
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect()),
+            Backend::Redis { redis, .. } => {
+                let mut names = redis.names().await.map_err(|e| down(&e))?;
+                names.sort();
+                let mut out = Vec::with_capacity(names.len());
+                for name in names {
+                    if let Some(arm) = self.get(&name).await? {
+                        out.push((name, arm));
+                    }
+                }
+                Ok(out)
+            }
+        }
     }
 
-    /// Replaces a registered name in `arm` by the arm it names; built-in names stay.
-    pub fn resolve(&self, arm: Option<ArmInput>) -> Option<ArmInput> {
+    /// Replaces a registered name in `arm` by the arm it names; built-in and unknown names stay.
+    pub async fn resolve(&self, arm: Option<ArmInput>) -> Result<Option<ArmInput>, ArmStoreError> {
         match arm {
-            Some(ArmInput::Name(name)) if !BUILTIN_ARMS.contains(&name.as_str()) => {
-                Some(self.get(&name).unwrap_or(ArmInput::Name(name)))
+            Some(ArmInput::Name(name)) if !BUILTIN_ARMS.contains(&name.as_str()) && check_name(&name).is_ok() => {
+                Ok(Some(self.get(&name).await?.unwrap_or(ArmInput::Name(name))))
             }
-            other => other,
+            other => Ok(other),
+        }
+    }
+}
+
+impl From<ArmStoreError> for super::error::ApiError {
+    fn from(e: ArmStoreError) -> Self {
+        use crate::error_code::ErrorCode;
+        use crate::jobs::ErrorDetail;
+        match e {
+            ArmStoreError::BadName(m) => Self::invalid("name", m),
+            ArmStoreError::Unavailable(detail) => {
+                tracing::warn!(detail, "arm store unavailable");
+                Self::with_status(
+                    axum::http::StatusCode::SERVICE_UNAVAILABLE,
+                    ErrorDetail::new(ErrorCode::Overloaded, "the arm store is unreachable; retry later"),
+                )
+            }
+            other => Self::invalid("arm", other.to_string()),
         }
     }
 }

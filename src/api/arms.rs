@@ -3,18 +3,21 @@
 //! sends its robot once and names it afterwards.
 
 use axum::Json;
-use axum::extract::{Path, State};
-use axum::http::StatusCode;
+use axum::extract::rejection::QueryRejection;
+use axum::extract::{FromRequest, Path, Query, Request, State};
+use axum::http::{HeaderMap, StatusCode, header};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use super::AppState;
-use super::arm_store::{ArmStoreError, MAX_ARMS};
+use super::arm_store::MAX_ARMS;
 use super::error::ApiError;
 use super::json::ApiJson;
 use crate::kinematics::builtin::{BUILTIN_ARMS, builtin};
+use crate::kinematics::robot_archive::{self, ArchiveFormat};
+use crate::kinematics::robot_package::PackageChoice;
 use crate::kinematics::{ArmInput, ArmSpec, KinematicsError, RobotModel};
 use crate::plan::PlanError;
 
@@ -25,6 +28,11 @@ use crate::plan::PlanError;
 pub async fn default_arm() -> Json<ArmSpec> {
     Json(ArmSpec::paper())
 }
+
+/// A robot description folder as an archive (`.tar.gz`, `.tar` or `.zip`), sent as it is.
+#[derive(ToSchema)]
+#[schema(value_type = String, format = Binary)]
+pub struct RobotArchive(pub Vec<u8>);
 
 /// What an arm is, in short.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -82,21 +90,18 @@ fn invalid(e: KinematicsError) -> ApiError {
     ApiError::from(PlanError::from(e))
 }
 
-fn store_error(e: &ArmStoreError) -> ApiError {
-    match e {
-        ArmStoreError::BadName(m) => ApiError::invalid("name", m.clone()),
-        other => ApiError::invalid("arm", other.to_string()),
-    }
-}
-
-fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
+async fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
     let (arm, source) = match builtin(name) {
         Some(dh) => (ArmInput::Dh(dh), "builtin"),
-        None => {
-            (state.arms.get(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?, "registered")
-        }
+        None => (
+            state.arms.get(name).await?.ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?,
+            "registered",
+        ),
     };
-    let robot = arm.robot().map_err(invalid)?;
+    let robot = match &arm {
+        ArmInput::Urdf(u) => crate::kinematics::robot_cache::build_cached(u).map_err(invalid)?,
+        other => std::sync::Arc::new(other.robot().map_err(invalid)?),
+    };
     Ok(ArmView { summary: summary(name, source, &arm, &robot), arm })
 }
 
@@ -107,10 +112,10 @@ fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
 pub async fn list(State(state): State<AppState>) -> Result<Json<ArmList>, ApiError> {
     let mut arms = Vec::new();
     for name in BUILTIN_ARMS {
-        arms.push(view(&state, name)?.summary);
+        arms.push(view(&state, name).await?.summary);
     }
-    for (name, _) in state.arms.all() {
-        arms.push(view(&state, &name)?.summary);
+    for (name, _) in state.arms.all().await? {
+        arms.push(view(&state, &name).await?.summary);
     }
     Ok(Json(ArmList { arms, max_registered: MAX_ARMS }))
 }
@@ -122,13 +127,34 @@ pub async fn list(State(state): State<AppState>) -> Result<Json<ArmList>, ApiErr
         (status = 200, description = "The arm", body = ArmView),
         crate::api::error_responses::ReadOne))]
 pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) -> Result<Json<ArmView>, ApiError> {
-    view(&state, &name).map(Json)
+    view(&state, &name).await.map(Json)
 }
 
-/// Registers (or replaces) an arm: a D-H arm or a URDF robot, checked as a request's `arm` is.
+/// Registers (or replaces) an arm: a D-H arm or a URDF robot as JSON, checked as a request's
+/// `arm` is; or a robot description folder as a `.tar.gz` or `.zip` body (the URDF at the top
+/// or named by `urdf`, an optional SRDF, the meshes under their relative paths, `package://pkg/`
+/// resolved inside the archive), unpacked in memory within the bounds of
+/// [`crate::kinematics::robot_archive`].
 #[utoipa::path(put, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
-    params(("name" = String, Path, description = "1 to 64 of A-Z a-z 0-9 _ - . (not a built-in name)", example = "cell-1")),
-    request_body = ArmInput,
+    params(
+        ("name" = String, Path, description = "1 to 64 of A-Z a-z 0-9 _ - . (not a built-in name)", example = "cell-1"),
+        ("urdf" = Option<String>, Query, description = "Archive only: path of the URDF in the archive (default: the only .urdf nearest the top)"),
+        ("srdf" = Option<String>, Query, description = "Archive only: path of the SRDF (default: the only .srdf, if any; `none` for none)"),
+        ("group" = Option<String>, Query, description = "Archive only: the SRDF group of the planning chain"),
+        ("tip_link" = Option<String>, Query, description = "Archive only: without a group, the chain's last link"),
+    ),
+    request_body(description = "JSON (`application/json`): a D-H arm or a URDF robot. Archive \
+        (`application/gzip`, `application/x-tar+gzip`, `application/x-tar`, `application/zip`): the robot's \
+        description folder, at most the server's `--max-robot-upload-bytes` (64 MiB by default); it may unpack to \
+        at most 256 MiB and 100 times its size (plus 1 MiB), in at most 4,096 entries of at most 64 MiB each, \
+        without links, `..` or absolute paths.",
+        content(
+            (ArmInput = "application/json"),
+            (RobotArchive = "application/gzip"),
+            (RobotArchive = "application/x-tar+gzip"),
+            (RobotArchive = "application/x-tar"),
+            (RobotArchive = "application/zip"),
+        )),
     responses(
         (status = 200, description = "Replaced", body = ArmSummary),
         (status = 201, description = "Registered", body = ArmSummary),
@@ -136,17 +162,48 @@ pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) ->
 pub async fn put(
     State(state): State<AppState>,
     Path(name): Path<String>,
-    ApiJson(arm): ApiJson<ArmInput>,
+    query: Result<Query<PackageChoice>, QueryRejection>,
+    request: Request,
 ) -> Result<(StatusCode, Json<ArmSummary>), ApiError> {
-    super::arm_store::check_name(&name).map_err(|e| store_error(&e))?;
+    super::arm_store::check_name(&name)?;
+    let Query(choice) = query.map_err(|e| ApiError::invalid("query", e.body_text()))?;
+    let arm = match archive_format(request.headers()) {
+        Some(format) => {
+            let bytes = super::json::body_bytes(request, &state).await?;
+            state.on_pool(move || archive_arm(&bytes, format, &choice)).await?.map_err(invalid)?
+        }
+        None => {
+            if choice != PackageChoice::default() {
+                return Err(ApiError::invalid(
+                    "query",
+                    "the query parameters urdf, srdf, group and tip_link go with an archive body",
+                ));
+            }
+            let ApiJson(arm) = ApiJson::<ArmInput>::from_request(request, &state).await?;
+            arm
+        }
+    };
     if let ArmInput::Name(other) = &arm {
         return Err(ApiError::invalid("arm", format!("register a D-H arm or a URDF robot, not a name (\"{other}\")")));
     }
     let checked = arm.clone();
     let robot = state.on_pool(move || checked.robot()).await?.map_err(invalid)?;
     let summary = summary(&name, "registered", &arm, &robot);
-    let replaced = state.arms.put(&name, arm).map_err(|e| store_error(&e))?;
+    let replaced = state.arms.put(&name, arm).await?;
     Ok((if replaced { StatusCode::OK } else { StatusCode::CREATED }, Json(summary)))
+}
+
+/// The archive format of the body's `Content-Type`, `None` for any other type.
+pub fn archive_format(headers: &HeaderMap) -> Option<ArchiveFormat> {
+    let value = headers.get(header::CONTENT_TYPE)?.to_str().ok()?;
+    let essence = value.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+    ArchiveFormat::from_media_type(&essence)
+}
+
+/// The URDF arm an archive body describes (its fields named `archive[...]`).
+fn archive_arm(bytes: &[u8], format: ArchiveFormat, choice: &PackageChoice) -> Result<ArmInput, KinematicsError> {
+    let files = robot_archive::unpack(bytes, format, "archive")?;
+    files.urdf_arm(choice, "archive").map(ArmInput::Urdf)
 }
 
 /// Removes a registered arm.
@@ -159,7 +216,7 @@ pub async fn delete(State(state): State<AppState>, Path(name): Path<String>) -> 
     if builtin(&name).is_some() {
         return Err(ApiError::invalid("name", format!("\"{name}\" is a built-in arm and cannot be removed")));
     }
-    if state.arms.delete(&name) {
+    if state.arms.delete(&name).await? {
         Ok(StatusCode::NO_CONTENT)
     } else {
         Err(ApiError::not_found(format!("no registered arm called `{name}`")))

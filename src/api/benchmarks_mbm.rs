@@ -33,7 +33,7 @@ pub fn is_mbm(body: &serde_json::Value) -> bool {
 pub async fn submit(state: &AppState, mut spec: MbmSpec) -> Result<Response, ApiError> {
     // Like every job: at most the server's maximum deadline, counted from its start.
     spec.deadline_ms = Some(state.config.deadline_ms(spec.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
-    if let Some(arm) = state.arms.resolve(Some(spec.arm.clone())) {
+    if let Some(arm) = state.arms.resolve(Some(spec.arm.clone())).await? {
         spec.arm = arm;
     }
     spec.validate()?;

@@ -131,7 +131,8 @@ pub fn check(request: &CollisionRequest) -> Result<CollisionResponse, PlanError>
     if !request.clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&request.clearance) {
         return Err(PlanError::invalid("clearance", format!("must be between 0 and {MAX_COORDINATE_MM} mm")));
     }
-    let world = resolve(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref())?;
+    let mut world = resolve(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref())?;
+    let (arm, robot) = crate::plan::scene_arm::apply_scene(arm, robot, &world.robot, &mut world.ignored)?;
     let model = match &robot {
         Some(r) => CollisionModel::from_robot(r.model(), &world.spheres, request.clearance, true),
         // As arm-mode planning checks a D-H arm: its tool geometry and self pairs too.
@@ -152,7 +153,7 @@ pub async fn collision(
     State(state): State<AppState>,
     ApiJson(mut request): ApiJson<CollisionRequest>,
 ) -> Result<Json<CollisionResponse>, ApiError> {
-    request.arm = state.arms.resolve(request.arm.take());
+    request.arm = state.arms.resolve(request.arm.take()).await?;
     let answer = state.on_pool(move || check(&request)).await?;
     answer.map(Json).map_err(ApiError::from)
 }

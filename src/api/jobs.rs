@@ -124,7 +124,7 @@ pub async fn submit(
     // A job runs at most the server's maximum deadline (counted from when it starts), so no
     // request can hold a worker without bound.
     request.deadline_ms = Some(state.config.deadline_ms(request.deadline_ms.or(Some(state.config.max_deadline_ms)))?);
-    request.arm = state.arms.resolve(request.arm.take());
+    request.arm = state.arms.resolve(request.arm.take()).await?;
     let view = JobView {
         arm: request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh),
         ..JobView::queued(JobKind::Plan)

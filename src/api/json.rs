@@ -35,18 +35,20 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
                 "the body must be JSON, sent with `Content-Type: application/json`",
             )));
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|e| {
-            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
-            } else {
-                ApiError::with_status(
-                    StatusCode::BAD_REQUEST,
-                    ErrorDetail::new(ErrorCode::InvalidRequest, e.body_text()),
-                )
-            }
-        })?;
+        let bytes = body_bytes(req, state).await?;
         parse(&bytes, "").map(ApiJson)
     }
+}
+
+/// The whole body, within the body limit (413 past it, 400 when it cannot be read).
+pub async fn body_bytes<S: Send + Sync>(req: Request, state: &S) -> Result<Bytes, ApiError> {
+    Bytes::from_request(req, state).await.map_err(|e| {
+        if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+            ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
+        } else {
+            ApiError::with_status(StatusCode::BAD_REQUEST, ErrorDetail::new(ErrorCode::InvalidRequest, e.body_text()))
+        }
+    })
 }
 
 /// Parses `bytes` as `T`; a failure names the field, prefixed with `prefix` (e.g. `requests[2]`).

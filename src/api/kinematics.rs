@@ -93,7 +93,7 @@ pub async fn fk(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<FkRequest>,
 ) -> Result<Json<FkResponse>, ApiError> {
-    let arm = match state.arms.resolve(request.arm) {
+    let arm = match state.arms.resolve(request.arm).await? {
         Some(ArmInput::Urdf(urdf)) => {
             let robot = state.on_pool(move || urdf.build()).await?.map_err(invalid)?;
             robot.validate_joints("joints", &request.joints).map_err(invalid)?;
@@ -209,7 +209,7 @@ pub async fn ik(
 ) -> Result<Json<IkResult>, ApiError> {
     let target = request.pose.isometry()?;
     let (seed, method, variants) = (request.seed, request.method, request.variants);
-    let arm = match state.arms.resolve(request.arm) {
+    let arm = match state.arms.resolve(request.arm).await? {
         Some(ArmInput::Urdf(urdf)) => {
             let result = state
                 .on_pool(move || {

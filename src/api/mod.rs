@@ -29,14 +29,13 @@ pub mod server;
 pub mod state;
 
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, Request};
+use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::http::{HeaderValue, Method, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::decompression::RequestDecompressionLayer;
-use tower_http::limit::RequestBodyLimitLayer;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
 use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::TraceLayer;
@@ -45,6 +44,7 @@ use utoipa_axum::router::OpenApiRouter;
 pub use error::{ApiError, ErrorBody};
 pub use state::{AppState, ServiceConfig};
 
+use crate::error_code::ErrorCode;
 use crate::jobs::ErrorDetail;
 
 async fn no_route(request: Request) -> ApiError {
@@ -104,6 +104,25 @@ fn cors(origins: &[String]) -> Option<CorsLayer> {
     )
 }
 
+/// Bounds the body: `--max-robot-upload-bytes` for a robot archive (`PUT /v1/arms/{name}` with
+/// an archive type), `--max-body-bytes` for every other request; a declared length past the
+/// limit is refused before the body is read.
+async fn body_limit(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    let archive = request.method() == Method::PUT
+        && request.uri().path().starts_with("/v1/arms/")
+        && arms::archive_format(request.headers()).is_some();
+    let limit = if archive { state.config.max_robot_upload_bytes } else { state.config.max_body_bytes };
+    let declared = request.headers().get(header::CONTENT_LENGTH).and_then(|v| v.to_str().ok()?.parse::<u64>().ok());
+    if declared.is_some_and(|n| n > limit as u64) {
+        return ApiError::new(ErrorDetail::new(
+            ErrorCode::PayloadTooLarge,
+            format!("the body is larger than the limit ({limit} bytes)"),
+        ))
+        .into_response();
+    }
+    next.run(request.map(|b| axum::body::Body::new(http_body_util::Limited::new(b, limit)))).await
+}
+
 /// The resource routers, merged: the one list that both the router and the OpenAPI document
 /// come from ([`openapi::document`]).
 pub fn routes() -> OpenApiRouter<AppState> {
@@ -131,7 +150,7 @@ pub fn app(state: AppState) -> Router {
         .method_not_allowed_fallback(wrong_method)
         .layer(middleware::from_fn_with_state(state.clone(), auth::require_token))
         .layer(DefaultBodyLimit::disable())
-        .layer(RequestBodyLimitLayer::new(config.max_body_bytes))
+        .layer(middleware::from_fn_with_state(state.clone(), body_limit))
         // Outside the limit, so the limit bounds the inflated size; another encoding is 415.
         .layer(RequestDecompressionLayer::new().gzip(true).deflate(true))
         .layer(TimeoutLayer::with_status_code(StatusCode::GATEWAY_TIMEOUT, config.request_timeout()))

@@ -112,7 +112,7 @@ pub async fn plan(
     State(state): State<AppState>,
     ApiJson(mut request): ApiJson<PlanRequest>,
 ) -> Result<PresizedJson<PlanResult>, ApiError> {
-    request.arm = state.arms.resolve(request.arm.take());
+    request.arm = state.arms.resolve(request.arm.take()).await?;
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
     // Validate before queueing (once: the worker plans the spec): a request that can never
     // succeed is never told to retry.
@@ -185,9 +185,9 @@ struct Prepared {
     min_samples: f64,
 }
 
-fn prepare_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<Prepared, ApiError> {
+async fn prepare_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<Prepared, ApiError> {
     let mut request: PlanRequest = from_value(value, &format!("requests[{index}]"))?;
-    request.arm = state.arms.resolve(request.arm.take());
+    request.arm = state.arms.resolve(request.arm.take()).await?;
     let deadline_ms = state.config.deadline_ms(request.deadline_ms).map_err(|mut e| {
         e.detail.field = Some(format!("requests[{index}].deadline_ms"));
         e
@@ -271,8 +271,10 @@ pub async fn batch(
     if n == 0 || n > MAX_BATCH {
         return Err(ApiError::invalid("requests", format!("must hold 1 to {MAX_BATCH} plan requests, got {n}")));
     }
-    let prepared: Vec<_> =
-        batch.requests.into_iter().enumerate().map(|(i, value)| prepare_item(&state, i, value)).collect();
+    let mut prepared = Vec::with_capacity(n);
+    for (i, value) in batch.requests.into_iter().enumerate() {
+        prepared.push(prepare_item(&state, i, value).await);
+    }
     if let Err(e) = check_batch_samples(&prepared) {
         state.metrics.count_answer_too_large("/v1/plan/batch");
         return Err(e);

@@ -18,6 +18,8 @@ pub const DEFAULT_JOB_TTL_SECS: u64 = 3600;
 pub const DEFAULT_MAX_JOBS: usize = 1000;
 /// Default request body limit (bytes): 1 MiB.
 pub const DEFAULT_MAX_BODY_BYTES: usize = 1 << 20;
+/// Default limit of a robot archive body (`PUT /v1/arms/{name}` as `.tar.gz` or `.zip`): 64 MiB.
+pub const DEFAULT_MAX_ROBOT_UPLOAD_BYTES: usize = 64 << 20;
 /// Default deadline of a synchronous plan (ms).
 pub const DEFAULT_DEADLINE_MS: u64 = 30_000;
 /// Default largest `deadline_ms` a request may ask for (ms).
@@ -40,6 +42,8 @@ pub struct ServiceConfig {
     pub max_jobs: usize,
     /// Largest request body (bytes).
     pub max_body_bytes: usize,
+    /// Largest robot archive body of `PUT /v1/arms/{name}` (bytes).
+    pub max_robot_upload_bytes: usize,
     /// Deadline of a synchronous plan without `deadline_ms` (ms).
     pub default_deadline_ms: u64,
     /// Largest `deadline_ms` accepted (ms).
@@ -61,6 +65,7 @@ impl Default for ServiceConfig {
             job_ttl: Duration::from_secs(DEFAULT_JOB_TTL_SECS),
             max_jobs: DEFAULT_MAX_JOBS,
             max_body_bytes: DEFAULT_MAX_BODY_BYTES,
+            max_robot_upload_bytes: DEFAULT_MAX_ROBOT_UPLOAD_BYTES,
             default_deadline_ms: DEFAULT_DEADLINE_MS,
             max_deadline_ms: DEFAULT_MAX_DEADLINE_MS,
             api_token: None,
@@ -135,6 +140,11 @@ impl AppState {
     /// The same state with jobs in Redis (the pool stays this process's).
     pub fn with_redis(self, redis: Arc<RedisJobs>) -> Self {
         Self { backend: JobBackend::Redis(redis), ..self }
+    }
+
+    /// The same state with registered arms in `arms` (Redis, shared by the replicas).
+    pub fn with_arms(self, arms: super::arm_store::ArmStore) -> Self {
+        Self { arms: Arc::new(arms), ..self }
     }
 
     /// Runs `f` on the worker pool (CPU work never runs on the async runtime) and awaits it;

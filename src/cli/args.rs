@@ -30,4 +30,6 @@ pub enum Command {
     Bench(super::bench::BenchArgs),
     /// MotionBenchMaker: plan every valid problem of the family folders, print VAMP's table.
     Mbm(super::mbm::MbmArgs),
+    /// Robot descriptions: `eyrie robot check DIR|FILE` reads one as the service would.
+    Robot(super::robot::RobotArgs),
 }

@@ -7,6 +7,7 @@ pub mod healthcheck;
 pub mod ik;
 pub mod mbm;
 pub mod plan;
+pub mod robot;
 pub mod serve;
 pub mod workspace;
 
@@ -25,6 +26,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Mbm(args) => mbm::run(&args),
+        Command::Robot(args) => robot::run(&args),
     }
 }
 

@@ -12,7 +12,7 @@ use tracing_subscriber::EnvFilter;
 use crate::api::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
 use crate::api::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
-    DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
+    DEFAULT_MAX_ROBOT_UPLOAD_BYTES, DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
 };
 use crate::api::{AppState, ServiceConfig, app, openapi};
 use crate::jobs::JobBackend;
@@ -55,6 +55,9 @@ pub struct ServeArgs {
     /// Largest request body (bytes).
     #[arg(long, env = "EYRIE_MAX_BODY_BYTES", default_value_t = DEFAULT_MAX_BODY_BYTES)]
     pub max_body_bytes: usize,
+    /// Largest robot archive body of `PUT /v1/arms/{name}` (`.tar.gz` or `.zip`, bytes).
+    #[arg(long, env = "EYRIE_MAX_ROBOT_UPLOAD_BYTES", default_value_t = DEFAULT_MAX_ROBOT_UPLOAD_BYTES)]
+    pub max_robot_upload_bytes: usize,
     /// Deadline of `POST /v1/plan` without `deadline_ms` (ms).
     #[arg(long, env = "EYRIE_DEFAULT_DEADLINE_MS", default_value_t = DEFAULT_DEADLINE_MS)]
     pub default_deadline_ms: u64,
@@ -113,6 +116,7 @@ impl ServeArgs {
             ("--job-ttl-secs", self.job_ttl_secs),
             ("--max-jobs", self.max_jobs as u64),
             ("--max-body-bytes", self.max_body_bytes as u64),
+            ("--max-robot-upload-bytes", self.max_robot_upload_bytes as u64),
             ("--default-deadline-ms", self.default_deadline_ms),
             ("--max-deadline-ms", self.max_deadline_ms),
             ("--sse-keep-alive-ms", self.sse_keep_alive_ms),
@@ -136,6 +140,7 @@ impl ServeArgs {
             job_ttl: Duration::from_secs(self.job_ttl_secs),
             max_jobs: self.max_jobs,
             max_body_bytes: self.max_body_bytes,
+            max_robot_upload_bytes: self.max_robot_upload_bytes,
             default_deadline_ms: self.default_deadline_ms,
             max_deadline_ms: self.max_deadline_ms,
             api_token: self.api_token.clone().filter(|t| !t.is_empty()),
@@ -267,8 +272,9 @@ async fn serve(args: ServeArgs) -> Result<Stopped, String> {
         let replica = settings.replica_id.clone();
         let jobs = RedisJobs::connect(settings, state.jobs.pool().clone(), state.executor.clone()).await?;
         jobs.start();
-        tracing::info!(replica, "jobs live in Redis, shared with the other replicas");
-        state = state.with_redis(jobs);
+        let arms = crate::jobs::redis::arms::RedisArms::connect(&jobs.settings().url).await?;
+        tracing::info!(replica, "jobs and registered arms live in Redis, shared with the other replicas");
+        state = state.with_redis(jobs).with_arms(crate::api::arm_store::ArmStore::redis(arms));
     }
     let evict_every = (state.config.job_ttl / 10).clamp(Duration::from_secs(1), Duration::from_secs(60));
     let store = state.store().clone();

@@ -8,6 +8,7 @@ pub mod point_solid;
 pub mod pose;
 pub mod robot_body;
 pub mod scene;
+pub mod scene_robot;
 pub mod segment_sphere;
 pub mod solid;
 pub mod solids;

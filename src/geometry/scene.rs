@@ -18,13 +18,15 @@ pub struct SceneObstacles {
     pub obstacles: Vec<(String, Obstacle)>,
     /// JSON paths of the fields that were accepted but not used.
     pub ignored: Vec<String>,
+    /// The robot's part: attached objects, allowed collisions, link padding.
+    pub robot: super::scene_robot::SceneRobot,
 }
 
-fn invalid(field: &str, message: impl Into<String>) -> GeometryError {
+pub(super) fn invalid(field: &str, message: impl Into<String>) -> GeometryError {
     GeometryError::invalid(field, message)
 }
 
-fn number(field: &str, v: &Value) -> Result<Real, GeometryError> {
+pub(super) fn number(field: &str, v: &Value) -> Result<Real, GeometryError> {
     v.as_f64().ok_or_else(|| invalid(field, format!("must be a number, got {v}")))
 }
 
@@ -63,7 +65,7 @@ fn quaternion(field: &str, v: &Value) -> Result<[Real; 4], GeometryError> {
 }
 
 /// A `geometry_msgs/Pose` in metres, as a [`Pose`] in mm.
-fn pose(field: &str, v: &Value) -> Result<Pose, GeometryError> {
+pub(super) fn pose(field: &str, v: &Value) -> Result<Pose, GeometryError> {
     let o = v.as_object().ok_or_else(|| invalid(field, "must be {position, orientation}"))?;
     let position = o.get("position").map_or(Ok([0.0; 3]), |p| vector3(&format!("{field}.position"), p))?;
     let quaternion =
@@ -73,7 +75,7 @@ fn pose(field: &str, v: &Value) -> Result<Pose, GeometryError> {
     Ok(pose)
 }
 
-fn array<'a>(field: &str, v: Option<&'a Value>) -> Result<&'a [Value], GeometryError> {
+pub(super) fn array<'a>(field: &str, v: Option<&'a Value>) -> Result<&'a [Value], GeometryError> {
     match v {
         None | Some(Value::Null) => Ok(&[]),
         Some(Value::Array(a)) => Ok(a),
@@ -81,7 +83,7 @@ fn array<'a>(field: &str, v: Option<&'a Value>) -> Result<&'a [Value], GeometryE
     }
 }
 
-fn poses(field: &str, v: Option<&Value>, count: usize) -> Result<Vec<Pose>, GeometryError> {
+pub(super) fn poses(field: &str, v: Option<&Value>, count: usize) -> Result<Vec<Pose>, GeometryError> {
     let list = array(field, v)?;
     if list.len() != count {
         return Err(invalid(field, format!("needs one pose per shape: {count} shapes, {} poses", list.len())));
@@ -89,7 +91,7 @@ fn poses(field: &str, v: Option<&Value>, count: usize) -> Result<Vec<Pose>, Geom
     list.iter().enumerate().map(|(k, p)| pose(&format!("{field}[{k}]"), p)).collect()
 }
 
-fn primitive(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError> {
+pub(super) fn primitive(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError> {
     let kind = match v.get("type") {
         Some(Value::String(s)) => s.to_ascii_lowercase(),
         Some(Value::Number(n)) => match n.as_u64() {
@@ -151,7 +153,7 @@ fn primitive(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError
     })
 }
 
-fn mesh(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError> {
+pub(super) fn mesh(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError> {
     let vertices = array(&format!("{field}.vertices"), v.get("vertices"))?
         .iter()
         .enumerate()
@@ -188,9 +190,11 @@ fn mesh(field: &str, v: &Value, at: Pose) -> Result<Obstacle, GeometryError> {
 pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles, GeometryError> {
     let top = scene.as_object().ok_or_else(|| invalid(field, "must be a MoveIt PlanningScene object"))?;
     let mut out = SceneObstacles::default();
-    for key in top.keys().filter(|k| k.as_str() != "world") {
+    const READ: [&str; 4] = ["world", "robot_state", "allowed_collision_matrix", "link_padding"];
+    for key in top.keys().filter(|k| !READ.contains(&k.as_str())) {
         out.ignored.push(format!("{field}.{key}"));
     }
+    out.robot = super::scene_robot::scene_robot(field, scene, &mut out.ignored)?;
     let Some(world) = top.get("world") else { return Ok(out) };
     let world = world.as_object().ok_or_else(|| invalid(&format!("{field}.world"), "must be an object"))?;
     for key in world.keys().filter(|k| k.as_str() != "collision_objects") {
@@ -205,6 +209,16 @@ pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles,
             out.ignored.push(format!("{of}.{key}"));
         }
         let id = o.get("id").and_then(Value::as_str).unwrap_or_default().to_owned();
+        if !id.is_empty() && out.robot.allowed_always.contains(&id) {
+            // Allowed to touch everything: MoveIt never checks it.
+            continue;
+        }
+        if let Some((a, b)) = out.robot.allowed.iter().find(|(a, b)| *a == id || *b == id) {
+            out.ignored.push(format!(
+                "{field}.allowed_collision_matrix[\"{a}\", \"{b}\"] (world object \"{id}\" is still checked against \
+                 every link; attach it with touch_links instead)"
+            ));
+        }
         let base = o.get("pose").map_or(Ok(Pose::default()), |p| pose(&format!("{of}.pose"), p))?;
         let prims = array(&format!("{of}.primitives"), o.get("primitives"))?;
         let prim_poses = poses(&format!("{of}.primitive_poses"), o.get("primitive_poses"), prims.len())?;
@@ -240,7 +254,7 @@ mod tests {
             "primitives": [{"type": "cylinder", "dimensions": [0.12, 0.03]}],
             "primitive_poses": [{"position": [0.85, 0, 0.8], "orientation": [0, 0, 0, 1]}]}]}});
         let out = from_planning_scene("planning_scene", &scene).unwrap();
-        assert_eq!(out.ignored, vec!["planning_scene.name", "planning_scene.robot_state"]);
+        assert_eq!(out.ignored, vec!["planning_scene.name"]);
         let (_, o) = &out.obstacles[0];
         assert_eq!(o.id.as_deref(), Some("Can"));
         assert_eq!((o.length, o.radius), (Some(120.0), Some(30.0)));

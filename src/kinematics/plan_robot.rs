@@ -11,31 +11,48 @@ use super::arm::{ArmSpec, DhJoint};
 use super::arm_input::UrdfArm;
 use super::robot::RobotModel;
 use super::{Frame, KinematicsError};
+use crate::geometry::scene_robot::SceneRobot;
 use crate::math::Real;
 
-/// A URDF arm for planning: its input (what a job stores) and the model built from it.
+/// A URDF arm for planning: its input (what a job stores), the robot part of the request's
+/// planning scene (attached objects, allowed collisions, padding), and the model built from both.
 #[derive(Debug, Clone)]
 pub struct PlanRobot {
     input: UrdfArm,
+    scene: Option<SceneRobot>,
     model: Arc<RobotModel>,
 }
 
 impl PartialEq for PlanRobot {
     fn eq(&self, other: &Self) -> bool {
-        self.input == other.input
+        self.input == other.input && self.scene == other.scene
     }
+}
+
+/// How a job stores a [`PlanRobot`]: the input alone, or with its scene part.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+enum Stored {
+    WithScene { input: UrdfArm, scene: SceneRobot },
+    Plain(UrdfArm),
 }
 
 impl Serialize for PlanRobot {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        self.input.serialize(s)
+        match &self.scene {
+            Some(scene) => Stored::WithScene { input: self.input.clone(), scene: scene.clone() }.serialize(s),
+            None => self.input.serialize(s),
+        }
     }
 }
 
 impl<'de> Deserialize<'de> for PlanRobot {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let input = UrdfArm::deserialize(d)?;
-        Self::build(input).map_err(|e| serde::de::Error::custom(e.to_string()))
+        let built = match Stored::deserialize(d)? {
+            Stored::Plain(input) => Self::build(input),
+            Stored::WithScene { input, scene } => Self::build(input).and_then(|r| r.with_scene(&scene)),
+        };
+        built.map_err(|e| serde::de::Error::custom(e.to_string()))
     }
 }
 
@@ -44,7 +61,16 @@ impl PlanRobot {
     /// input was built lately).
     pub fn build(input: UrdfArm) -> Result<Self, KinematicsError> {
         let model = super::robot_cache::build_cached(&input)?;
-        Ok(Self { input, model })
+        Ok(Self { input, scene: None, model })
+    }
+
+    /// The same robot with the scene's robot part applied ([`super::robot_scene::apply`]).
+    pub fn with_scene(self, scene: &SceneRobot) -> Result<Self, KinematicsError> {
+        if scene.is_empty() {
+            return Ok(self);
+        }
+        let model = Arc::new(super::robot_scene::apply(&self.model, scene)?);
+        Ok(Self { input: self.input, scene: Some(scene.clone()), model })
     }
 
     /// The robot model.

@@ -70,7 +70,7 @@ pub fn build(prefix: &str, part: ToolPart, shapes: &[Obstacle]) -> Result<Vec<(F
 }
 
 /// A parry pose as a [`Frame`] (mm).
-fn parry_frame(p: &ParryPose) -> Frame {
+pub(super) fn parry_frame(p: &ParryPose) -> Frame {
     let m = parry3d_f64::math::Matrix::from_quat(p.rotation);
     let rotation = Mat3::from_fn(|r, c| m.col(c)[r]);
     let t = p.translation;

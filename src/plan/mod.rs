@@ -10,6 +10,7 @@ pub mod motion_step;
 pub mod obstacles;
 pub mod request;
 pub mod result;
+pub mod scene_arm;
 pub mod segment;
 pub mod sequence;
 pub mod size;

@@ -4,6 +4,7 @@
 
 use super::PlanError;
 use crate::geometry::scene::from_planning_scene;
+use crate::geometry::scene_robot::SceneRobot;
 use crate::geometry::solids::Split;
 use crate::geometry::{GeometryError, Obstacle, Solids, Sphere};
 use crate::limits::{MAX_COORDINATE_MM, MAX_OBSTACLES, MAX_TRIANGLES};
@@ -26,17 +27,20 @@ pub struct World {
     pub solids: Solids,
     /// Fields of the planning scene that were accepted but not used.
     pub ignored: Vec<String>,
+    /// The scene's robot part: attached objects, allowed collisions, link padding.
+    pub robot: SceneRobot,
 }
 
 /// Resolves `obstacles` (named `obstacles[i]`) followed by `planning_scene`'s objects.
 pub fn resolve(obstacles: &[Obstacle], planning_scene: Option<&serde_json::Value>) -> Result<World, PlanError> {
     let mut all: Vec<(String, Obstacle)> =
         obstacles.iter().enumerate().map(|(i, o)| (format!("obstacles[{i}]"), o.clone())).collect();
-    let mut ignored = Vec::new();
+    let (mut ignored, mut robot) = (Vec::new(), SceneRobot::default());
     if let Some(scene) = planning_scene {
         let converted = from_planning_scene("planning_scene", scene)?;
         all.extend(converted.obstacles);
         ignored = converted.ignored;
+        robot = converted.robot;
     }
     if all.len() > MAX_OBSTACLES {
         return Err(PlanError::invalid(
@@ -52,7 +56,7 @@ pub fn resolve(obstacles: &[Obstacle], planning_scene: Option<&serde_json::Value
         ));
     }
     let split = Split::build(&all, MAX_COORDINATE_MM)?;
-    Ok(World { spheres: split.spheres, solids: split.solids, ignored })
+    Ok(World { spheres: split.spheres, solids: split.solids, ignored, robot })
 }
 
 impl World {

@@ -2,6 +2,7 @@
 //! consumer group, leases are the entries' idle time (Redis's clock), every write is a
 //! token-fenced Lua script, progress and cancel travel over pub/sub.
 
+pub mod arms;
 pub mod events;
 pub mod keys;
 pub mod scripts;
