@@ -9,8 +9,8 @@
 
 mod robot_support;
 
-use eyrie::plan::{Endpoint, PlanError, PlanRequest, execute};
-use eyrie::planning::RunControl;
+use eyrie::optimize::RunControl;
+use eyrie::pipeline::{Endpoint, PlanError, PlanRequest, execute};
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 use robot_support::UrdfCheck;
 use robot_support::mbm::{JOINTS, read, spheres_arm};
@@ -73,7 +73,7 @@ fn request(scene: Value) -> PlanRequest {
         goal: Some(Endpoint { joints: Some(GOAL.to_vec()), ..Endpoint::default() }),
         planning_scene: Some(scene),
         seed: 3,
-        mode: Some(eyrie::plan::Mode::Arm),
+        mode: Some(eyrie::pipeline::Mode::Arm),
         ..PlanRequest::default()
     }
 }

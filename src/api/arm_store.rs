@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::jobs::redis::arms::{PutOutcome, RedisArms};
 use crate::kinematics::ArmInput;
-use crate::kinematics::builtin::BUILTIN_ARMS;
+use crate::kinematics::robot::builtin::BUILTIN_ARMS;
 
 /// Most registered arms.
 pub const MAX_ARMS: usize = 64;
@@ -175,7 +175,7 @@ impl ArmStore {
     }
 }
 
-impl From<ArmStoreError> for super::error::ApiError {
+impl From<ArmStoreError> for super::errors::api_error::ApiError {
     fn from(e: ArmStoreError) -> Self {
         use crate::error_code::ErrorCode;
         use crate::jobs::ErrorDetail;

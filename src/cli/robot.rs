@@ -6,9 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::kinematics::robot_archive::{self, ArchiveFormat};
-use crate::kinematics::robot_check::{self, RobotCheck};
-use crate::kinematics::robot_package::{PackageChoice, RobotFiles};
+use crate::kinematics::robot::archive::{self as robot_archive, ArchiveFormat};
+use crate::kinematics::robot::check::{self as robot_check, RobotCheck};
+use crate::kinematics::robot::package::{PackageChoice, RobotFiles};
 
 /// Arguments of `eyrie robot`.
 #[derive(Debug, clap::Args)]
@@ -85,7 +85,7 @@ pub fn run(args: &RobotArgs) -> ExitCode {
 fn check(args: &CheckArgs) -> ExitCode {
     let (files, urdf) = match files_of(&args.path) {
         Ok(found) => found,
-        Err(e) => return super::fail(&e),
+        Err(e) => return super::output::fail(&e),
     };
     let choice = PackageChoice {
         urdf: args.urdf.clone().or(urdf),
@@ -100,7 +100,10 @@ fn check(args: &CheckArgs) -> ExitCode {
             ..RobotCheck::default()
         },
     };
-    let printed =
-        if args.json { super::print_json(&report) } else { super::print_text(robot_check::text(&report).trim_end()) };
+    let printed = if args.json {
+        super::output::print_json(&report)
+    } else {
+        super::output::print_text(robot_check::text(&report).trim_end())
+    };
     if report.has_error() { ExitCode::from(1) } else { printed }
 }

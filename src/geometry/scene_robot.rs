@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::scene::{array, invalid, mesh, number, pose, poses, primitive};
+use super::scene_values::{array, invalid, mesh, number, pose, poses, primitive};
 use super::{GeometryError, Obstacle, Pose};
 use crate::math::Real;
 
