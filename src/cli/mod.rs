@@ -10,6 +10,7 @@ pub mod ik;
 pub mod mbm;
 pub mod output;
 pub mod plan;
+pub mod robot;
 pub mod serve;
 pub mod workspace;
 
@@ -39,5 +40,6 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Mbm(args) => mbm::run(&args),
+        Command::Robot(args) => robot::run(&args),
     }
 }

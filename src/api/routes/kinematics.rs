@@ -94,7 +94,7 @@ pub async fn fk(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<FkRequest>,
 ) -> Result<Json<FkResponse>, ApiError> {
-    let arm = state.arms.resolve(request.arm);
+    let arm = state.arms.resolve(request.arm).await?;
     let joints = request.joints;
     let answer = if matches!(arm, Some(ArmInput::Urdf(_))) {
         // Building a URDF robot (meshes, hulls) is real work: it goes to the pool.
@@ -223,7 +223,7 @@ pub async fn ik(
     ApiJson(request): ApiJson<IkRequest>,
 ) -> Result<Json<IkResult>, ApiError> {
     let target = request.pose.isometry()?;
-    let arm = state.arms.resolve(request.arm);
+    let arm = state.arms.resolve(request.arm).await?;
     // The closed form takes microseconds (at most 512 variants): it answers at once instead of
     // queueing behind long plans; only URDF robots and the numeric search go to the pool.
     let closed_form = match &arm {
