@@ -37,6 +37,10 @@ pub enum ErrorCode {
     PayloadTooLarge,
     /// The body is not `application/json`.
     UnsupportedMediaType,
+    /// The job failed or was cancelled, so it has nothing to export; its `error` says why.
+    JobFailed,
+    /// The job succeeded without a trajectory (a point-mode plan, a benchmark).
+    NoTrajectory,
     /// An unexpected failure; details go to the log only.
     Internal,
 }
@@ -59,6 +63,8 @@ impl ErrorCode {
             ErrorCode::NotFound => "NOT_FOUND",
             ErrorCode::PayloadTooLarge => "PAYLOAD_TOO_LARGE",
             ErrorCode::UnsupportedMediaType => "UNSUPPORTED_MEDIA_TYPE",
+            ErrorCode::JobFailed => "JOB_FAILED",
+            ErrorCode::NoTrajectory => "NO_TRAJECTORY",
             ErrorCode::Internal => "INTERNAL",
         }
     }

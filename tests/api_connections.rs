@@ -69,7 +69,7 @@ async fn read_answer(stream: &mut TcpStream) -> String {
 }
 
 fn limits(header_timeout: Duration, max_connections: usize) -> ConnectionLimits {
-    ConnectionLimits { header_timeout, max_connections }
+    ConnectionLimits { header_timeout, max_connections, ..ConnectionLimits::default() }
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

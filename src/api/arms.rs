@@ -2,6 +2,8 @@
 //! registered at run time (`PUT`, `GET`, `DELETE /v1/arms/{name}`), so that a cell controller
 //! sends its robot once and names it afterwards.
 
+use std::sync::Arc;
+
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
@@ -15,7 +17,7 @@ use super::arm_store::{ArmStoreError, MAX_ARMS};
 use super::error::ApiError;
 use super::json::ApiJson;
 use crate::kinematics::builtin::{BUILTIN_ARMS, builtin};
-use crate::kinematics::{ArmInput, ArmSpec, KinematicsError, RobotModel};
+use crate::kinematics::{ArmInput, ArmSpec, KinematicsError, RobotModel, robot_cache};
 use crate::plan::PlanError;
 
 /// The default arm: the paper's Table 1, read as standard D-H, with its limits.
@@ -89,15 +91,19 @@ fn store_error(e: &ArmStoreError) -> ApiError {
     }
 }
 
+/// A built-in arm's view (a D-H arm: built in microseconds).
+fn builtin_view(name: &str) -> Option<Result<ArmView, ApiError>> {
+    let arm = ArmInput::Dh(builtin(name)?);
+    Some(arm.robot().map_err(invalid).map(|robot| ArmView { summary: summary(name, "builtin", &arm, &robot), arm }))
+}
+
+/// The view of arm `name`: a built-in, or a registered arm with the summary made at registration.
 fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
-    let (arm, source) = match builtin(name) {
-        Some(dh) => (ArmInput::Dh(dh), "builtin"),
-        None => {
-            (state.arms.get(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?, "registered")
-        }
-    };
-    let robot = arm.robot().map_err(invalid)?;
-    Ok(ArmView { summary: summary(name, source, &arm, &robot), arm })
+    if let Some(view) = builtin_view(name) {
+        return view;
+    }
+    let (arm, summary) = state.arms.view(name).ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?;
+    Ok(ArmView { summary, arm })
 }
 
 /// Lists the built-in and the registered arms.
@@ -109,9 +115,7 @@ pub async fn list(State(state): State<AppState>) -> Result<Json<ArmList>, ApiErr
     for name in BUILTIN_ARMS {
         arms.push(view(&state, name)?.summary);
     }
-    for (name, _) in state.arms.all() {
-        arms.push(view(&state, &name)?.summary);
-    }
+    arms.extend(state.arms.summaries());
     Ok(Json(ArmList { arms, max_registered: MAX_ARMS }))
 }
 
@@ -127,7 +131,7 @@ pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) ->
 
 /// Registers (or replaces) an arm: a D-H arm or a URDF robot, checked as a request's `arm` is.
 #[utoipa::path(put, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
-    params(("name" = String, Path, description = "1 to 64 of A-Z a-z 0-9 _ - . (not a built-in name)", example = "cell-1")),
+    params(("name" = String, Path, description = "1 to 64 of a-z 0-9 _ - (lower case, a letter or digit first; not a built-in name)", example = "cell-1")),
     request_body = ArmInput,
     responses(
         (status = 200, description = "Replaced", body = ArmSummary),
@@ -143,9 +147,17 @@ pub async fn put(
         return Err(ApiError::invalid("arm", format!("register a D-H arm or a URDF robot, not a name (\"{other}\")")));
     }
     let checked = arm.clone();
-    let robot = state.on_pool(move || checked.robot()).await?.map_err(invalid)?;
+    // Built once, here, off the async runtime and outside the worker pool (a bad arm is a 422
+    // even when the pool is full); a URDF arm's model stays pinned while it is registered.
+    let (robot, pin) = state
+        .off_runtime(move || match &checked {
+            ArmInput::Urdf(urdf) => robot_cache::pin(urdf).map(|pin| (Arc::clone(pin.model()), Some(pin))),
+            other => other.robot().map(|robot| (Arc::new(robot), None)),
+        })
+        .await?
+        .map_err(invalid)?;
     let summary = summary(&name, "registered", &arm, &robot);
-    let replaced = state.arms.put(&name, arm).map_err(|e| store_error(&e))?;
+    let replaced = state.arms.put(&name, arm, summary.clone(), pin).map_err(|e| store_error(&e))?;
     Ok((if replaced { StatusCode::OK } else { StatusCode::CREATED }, Json(summary)))
 }
 

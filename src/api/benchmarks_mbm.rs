@@ -36,7 +36,13 @@ pub async fn submit(state: &AppState, mut spec: MbmSpec) -> Result<Response, Api
     if let Some(arm) = state.arms.resolve(Some(spec.arm.clone())) {
         spec.arm = arm;
     }
-    spec.validate()?;
+    // Builds the arm: off the async runtime.
+    let spec = state
+        .off_runtime(move || {
+            spec.validate()?;
+            Ok::<_, crate::plan::PlanError>(spec)
+        })
+        .await??;
     submit_spec(state, JobView::queued(JobKind::Mbm), JobSpec::Mbm(Box::new(spec))).await
 }
 

@@ -1,6 +1,9 @@
 //! `POST /v1/collision`: an arm among obstacles and/or a MoveIt planning scene, checked at up
 //! to 10,000 joint configurations: free or not, the smallest distance, the closest pair.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use axum::Json;
 use axum::extract::State;
 use serde::{Deserialize, Serialize};
@@ -114,8 +117,17 @@ fn verdict(world: &World, model: &CollisionModel, contact: Option<Contact>) -> C
     CollisionVerdict { collision_free: c.distance() > 0.0, distance_mm: Some(c.distance()), closest: Some(pair) }
 }
 
-/// Checks every configuration of `request` (the work of the endpoint, off the async runtime).
-pub fn check(request: &CollisionRequest) -> Result<CollisionResponse, PlanError> {
+/// A collision request after validation: the world, the arm's collision model and the
+/// configurations, ready to be checked.
+pub struct Prepared {
+    world: World,
+    model: CollisionModel,
+    configurations: Vec<Vec<Real>>,
+}
+
+/// Validates `request` and builds what the check needs (a URDF arm's model included): every
+/// refusal happens here, before any configuration is checked.
+pub fn prepare(request: CollisionRequest) -> Result<Prepared, PlanError> {
     let (arm, robot): (ArmSpec, Option<PlanRobot>) =
         crate::kinematics::arm_input::planning_robot(request.arm.as_ref())?;
     let n = request.configurations.len();
@@ -138,8 +150,27 @@ pub fn check(request: &CollisionRequest) -> Result<CollisionResponse, PlanError>
         None => CollisionModel::for_arm(&arm, &world.spheres, request.clearance, true),
     }
     .with_solids(world.solids.clone());
-    let results = request.configurations.iter().map(|q| verdict(&world, &model, model.closest_contact(q))).collect();
-    Ok(CollisionResponse { results, ignored: world.ignored })
+    Ok(Prepared { world, model, configurations: request.configurations })
+}
+
+/// Checks every configuration of `prepared` in order; `None` once `cancel` is raised (looked
+/// at before each configuration), so a request given up stops within one configuration.
+pub fn run(prepared: &Prepared, cancel: &AtomicBool) -> Option<CollisionResponse> {
+    let Prepared { world, model, configurations } = prepared;
+    let mut results = Vec::with_capacity(configurations.len());
+    for q in configurations {
+        if cancel.load(Ordering::Relaxed) {
+            return None;
+        }
+        results.push(verdict(world, model, model.closest_contact(q)));
+    }
+    Some(CollisionResponse { results, ignored: world.ignored.clone() })
+}
+
+/// Checks every configuration of `request` (the work of the endpoint, in one call).
+pub fn check(request: &CollisionRequest) -> Result<CollisionResponse, PlanError> {
+    let prepared = prepare(request.clone())?;
+    Ok(run(&prepared, &AtomicBool::new(false)).expect("an unraised flag never stops the check"))
 }
 
 /// Checks joint configurations of an arm against obstacles and/or a MoveIt planning scene.
@@ -153,8 +184,12 @@ pub async fn collision(
     ApiJson(mut request): ApiJson<CollisionRequest>,
 ) -> Result<Json<CollisionResponse>, ApiError> {
     request.arm = state.arms.resolve(request.arm.take());
-    let answer = state.on_pool(move || check(&request)).await?;
-    answer.map(Json).map_err(ApiError::from)
+    // Validated off the runtime and outside the pool: a bad request is a 422 even when the
+    // pool is full. Checked on the pool, stopping when the answer is given up.
+    let prepared = Arc::new(state.off_runtime(move || prepare(request)).await??);
+    let answer = state.on_pool_with(move |cancel| run(&prepared, cancel)).await?;
+    let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
+    answer.map(Json).ok_or_else(|| ApiError::timed_out(deadline_ms))
 }
 
 /// `POST /v1/collision`.

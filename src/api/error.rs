@@ -12,6 +12,7 @@
 //! | `NOT_FOUND` | 404 |
 //! | `PAYLOAD_TOO_LARGE` | 413 |
 //! | `UNSUPPORTED_MEDIA_TYPE` | 415 |
+//! | `JOB_FAILED`, `NO_TRAJECTORY` | 409: the job exists but has nothing to export |
 //! | `INTERNAL` | 500, generic message; the detail goes to the log only |
 
 use axum::Json;
@@ -71,7 +72,7 @@ pub fn status_of(code: ErrorCode) -> StatusCode {
         | ErrorCode::NoIkSolution
         | ErrorCode::PlanningFailed => StatusCode::UNPROCESSABLE_ENTITY,
         ErrorCode::TimedOut => StatusCode::GATEWAY_TIMEOUT,
-        ErrorCode::Cancelled => StatusCode::CONFLICT,
+        ErrorCode::Cancelled | ErrorCode::JobFailed | ErrorCode::NoTrajectory => StatusCode::CONFLICT,
         ErrorCode::Overloaded => StatusCode::TOO_MANY_REQUESTS,
         ErrorCode::Unauthorized => StatusCode::UNAUTHORIZED,
         ErrorCode::NotFound => StatusCode::NOT_FOUND,

@@ -19,6 +19,7 @@ pub fn statuses(code: ErrorCode) -> &'static [(u16, &'static str)] {
             (400, "the body is not JSON (syntax, truncated, a byte-order mark, UTF-16)"),
             (422, "the request breaks the schema, a limit or a rule across fields; `field` names the culprit"),
             (405, "the method is not allowed on this path (`Allow` lists those that are)"),
+            (408, "the body did not arrive within the body-read timeout (30 s by default); `field` is `body`"),
             (414, "the request target (path and query) is longer than 8 KiB; `field` is `uri`"),
             (431, "the request line and headers are larger than the server's limit; `field` is `headers`"),
         ],
@@ -38,6 +39,8 @@ pub fn statuses(code: ErrorCode) -> &'static [(u16, &'static str)] {
         NotFound => &[(404, "no such resource")],
         PayloadTooLarge => &[(413, "the body is larger than the limit")],
         UnsupportedMediaType => &[(415, "the body is not sent as `application/json`")],
+        JobFailed => &[(409, "the job failed or was cancelled: it has nothing to export (its `error` says why)")],
+        NoTrajectory => &[(409, "the job succeeded without a trajectory (a point-mode plan or a benchmark)")],
         Internal => &[(500, "an unexpected failure; the details are in the server log")],
     }
 }
@@ -100,6 +103,10 @@ error_set!(
     ReadOne: Unauthorized, NotFound
 );
 error_set!(
+    /// An export of a finished job's trajectory.
+    Export: Unauthorized, NotFound, JobFailed, NoTrajectory
+);
+error_set!(
     /// A read with query parameters.
     Query: Unauthorized, InvalidRequest @ [422]
 );
@@ -122,7 +129,7 @@ error_set!(
 );
 error_set!(
     /// Registering an arm: a JSON body answered on the worker pool (405 on `/v1/arms/default`).
-    Register: InvalidRequest @ [400, 405, 422], Unauthorized, PayloadTooLarge, UnsupportedMediaType, Overloaded,
+    Register: InvalidRequest @ [400, 405, 408, 422], Unauthorized, PayloadTooLarge, UnsupportedMediaType, Overloaded,
         TimedOut
 );
 error_set!(
@@ -163,6 +170,8 @@ mod tests {
             ErrorCode::NotFound,
             ErrorCode::PayloadTooLarge,
             ErrorCode::UnsupportedMediaType,
+            ErrorCode::JobFailed,
+            ErrorCode::NoTrajectory,
             ErrorCode::Internal,
         ];
         for code in all {
@@ -175,7 +184,7 @@ mod tests {
     fn one_wording_per_status_and_the_headers() {
         let plan = Plan::responses();
         let keys: Vec<&str> = plan.keys().map(String::as_str).collect();
-        assert_eq!(keys, ["400", "401", "409", "413", "414", "415", "422", "429", "431", "500", "503", "504"]);
+        assert_eq!(keys, ["400", "401", "408", "409", "413", "414", "415", "422", "429", "431", "500", "503", "504"]);
         let RefOr::T(overloaded) = &plan["429"] else { panic!("inline") };
         assert!(overloaded.headers.contains_key("Retry-After"));
         let RefOr::T(fk) = &Pooled::responses()["504"] else { panic!("inline") };

@@ -24,22 +24,40 @@ fn missing(message: String, reason: &str) -> ApiError {
     })
 }
 
-/// The trajectory of job `raw`, or why there is none.
+/// `409` with `code` and the reason in `details`: the job exists but has nothing to export.
+fn conflict(code: ErrorCode, message: String, reason: &str) -> ApiError {
+    ApiError::new(ErrorDetail { details: Some(json!({ "reason": reason })), ..ErrorDetail::new(code, message) })
+}
+
+/// The trajectory of job `raw`, or why there is none: `404` for an unknown job or one still
+/// queued or running, `409 JOB_FAILED` for a failed or cancelled one, `409 NO_TRAJECTORY` for a
+/// success without a trajectory.
 fn trajectory_of(state: &AppState, raw: &str) -> Result<Trajectory, ApiError> {
     let id = job_id(raw)?;
     let job = state.store().get(id).ok_or_else(|| ApiError::not_found(format!("no job with id `{id}`")))?;
     match &job.result {
+        None if job.status.is_finished() => {
+            let why = job.error.as_ref().map_or(String::new(), |e| format!(" ({}: {})", e.code.as_str(), e.message));
+            Err(conflict(
+                ErrorCode::JobFailed,
+                format!("job `{id}` is {}{why}; only a succeeded plan job has a trajectory", job.status.as_str()),
+                job.status.as_str(),
+            ))
+        }
         None => Err(missing(
             format!("job `{id}` is {}; its trajectory exists once it has succeeded", job.status.as_str()),
             "NOT_FINISHED",
         )),
         Some(JobOutput::Benchmark(_) | JobOutput::Mbm(_)) => {
-            Err(missing("a benchmark job has no trajectory".into(), "NOT_A_PLAN"))
+            Err(conflict(ErrorCode::NoTrajectory, "a benchmark job has no trajectory".into(), "NOT_A_PLAN"))
         }
-        Some(JobOutput::Plan(result)) => result
-            .trajectory
-            .clone()
-            .ok_or_else(|| missing(format!("the plan of job `{id}` has no trajectory"), "NO_TRAJECTORY")),
+        Some(JobOutput::Plan(result)) => result.trajectory.clone().ok_or_else(|| {
+            conflict(
+                ErrorCode::NoTrajectory,
+                format!("the plan of job `{id}` has no trajectory (a point-mode plan is a tool path only)"),
+                "NO_TRAJECTORY",
+            )
+        }),
     }
 }
 
@@ -49,7 +67,7 @@ fn trajectory_of(state: &AppState, raw: &str) -> Result<Trajectory, ApiError> {
     params(("id" = String, Path, description = "Job id (UUIDv4)")),
     responses(
         (status = 200, description = "The samples", content_type = "text/csv", body = String),
-        crate::api::error_responses::ReadOne))]
+        crate::api::error_responses::Export))]
 pub async fn trajectory_csv(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let trajectory = trajectory_of(&state, &raw)?;
     Ok(([(header::CONTENT_TYPE, "text/csv; charset=utf-8")], to_csv(&trajectory)).into_response())
@@ -62,7 +80,7 @@ pub async fn trajectory_csv(State(state): State<AppState>, Path(raw): Path<Strin
     params(("id" = String, Path, description = "Job id (UUIDv4)")),
     responses(
         (status = 200, description = "The program", content_type = "text/plain", body = String),
-        crate::api::error_responses::ReadOne))]
+        crate::api::error_responses::Export))]
 pub async fn trajectory_urscript(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Response, ApiError> {
     let trajectory = trajectory_of(&state, &raw)?;
     let script = to_urscript(&trajectory, "eyrie_trajectory").map_err(|m| missing(m, "NOT_SIX_JOINTS"))?;

@@ -47,14 +47,26 @@ pub fn route_template(path: &str) -> &'static str {
         .map_or(UNMATCHED, |(template, _)| template.as_str())
 }
 
+/// The methods counted under their own name; any other method token is counted as [`OTHER_METHOD`].
+pub const METHODS: [&str; 7] = ["GET", "POST", "PUT", "DELETE", "HEAD", "OPTIONS", "PATCH"];
+/// The label of a method outside [`METHODS`] (an invented token never becomes a label).
+pub const OTHER_METHOD: &str = "other";
+
+/// The method label of `method`: one of [`METHODS`], else [`OTHER_METHOD`] (a closed set).
+pub fn method_label(method: &axum::http::Method) -> &'static str {
+    METHODS.into_iter().find(|m| *m == method.as_str()).unwrap_or(OTHER_METHOD)
+}
+
 /// Counts the answer by method, route template and status and observes its latency (s).
+/// Every label comes from a closed set: the method from [`method_label`], the route from the
+/// documented templates, the status from the answer.
 pub async fn record(State(state): State<AppState>, request: Request, next: Next) -> Response {
-    let method = request.method().as_str().to_owned();
+    let method = method_label(request.method());
     let route = route_template(request.uri().path());
     let started = Instant::now();
     let response = next.run(request).await;
     let seconds = started.elapsed().as_secs_f64();
-    state.metrics.record_request(&method, route, response.status().as_u16(), seconds);
+    state.metrics.record_request(method, route, response.status().as_u16(), seconds);
     tracing::debug!(route, status = response.status().as_u16(), ms = seconds * 1e3, "answered");
     response
 }
@@ -75,5 +87,15 @@ mod tests {
         assert_eq!(route_template("/openapi.json"), "/openapi.json");
         assert_eq!(route_template("/v1/scenarios/paper/four"), "/v1/scenarios/{name}");
         assert_eq!(route_template("/v1/scenarios"), "/v1/scenarios");
+    }
+
+    #[test]
+    fn invented_methods_share_one_label() {
+        use axum::http::Method;
+        assert_eq!(method_label(&Method::GET), "GET");
+        assert_eq!(method_label(&Method::PATCH), "PATCH");
+        for token in ["FOO", "get", "XYZZY1", "PROPFIND"] {
+            assert_eq!(method_label(&Method::from_bytes(token.as_bytes()).unwrap()), OTHER_METHOD, "{token}");
+        }
     }
 }

@@ -129,7 +129,8 @@ pub async fn submit(
         arm: request.arm.as_ref().and_then(crate::kinematics::ArmInput::dh),
         ..JobView::queued(JobKind::Plan)
     };
-    let spec = PlanSpec::new(request)?;
+    // Off the async runtime and outside the pool: building a URDF arm can take seconds.
+    let spec = state.off_runtime(move || PlanSpec::new(request)).await??;
     submit_spec(&state, view, JobSpec::Plan(Box::new(spec))).await
 }
 

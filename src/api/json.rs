@@ -7,10 +7,15 @@ use axum::http::{HeaderMap, StatusCode, header};
 use serde::de::DeserializeOwned;
 
 use super::error::ApiError;
+use super::server::{BodyTimeout, DEFAULT_BODY_TIMEOUT_SECS};
 use crate::error_code::ErrorCode;
 use crate::jobs::ErrorDetail;
 
-/// A JSON request body of type `T`; rejections are [`ApiError`]s.
+/// The body-read timeout of a request served without the accept loop (tests through the router).
+const DEFAULT_BODY_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(DEFAULT_BODY_TIMEOUT_SECS);
+
+/// A JSON request body of type `T`, read within the connection's body-read timeout (`408`
+/// `INVALID_REQUEST` naming `body` after it); rejections are [`ApiError`]s.
 #[derive(Debug, Clone)]
 pub struct ApiJson<T>(pub T);
 
@@ -35,7 +40,17 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
                 "the body must be JSON, sent with `Content-Type: application/json`",
             )));
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|e| {
+        let limit = req.extensions().get::<BodyTimeout>().map_or(DEFAULT_BODY_TIMEOUT, |t| t.0);
+        let read = tokio::time::timeout(limit, Bytes::from_request(req, state)).await.map_err(|_| {
+            ApiError::with_status(
+                StatusCode::REQUEST_TIMEOUT,
+                ErrorDetail::invalid(
+                    "body",
+                    format!("the body did not arrive within {} s of the headers", limit.as_secs_f64()),
+                ),
+            )
+        })?;
+        let bytes = read.map_err(|e| {
             if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
             } else {

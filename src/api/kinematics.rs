@@ -13,11 +13,12 @@ use super::error::ApiError;
 use super::json::ApiJson;
 use crate::kinematics::arm_input::planning_arm;
 use crate::kinematics::fk::Frame;
+use crate::kinematics::robot_cache;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
 use crate::kinematics::{
     ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep_until, tool_pose,
 };
-use crate::limits::MAX_COORDINATE_MM;
+use crate::limits::{MAX_COORDINATE_MM, MAX_WORKSPACE_SAMPLES};
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
 use crate::plan::PlanError;
 
@@ -95,7 +96,8 @@ pub async fn fk(
 ) -> Result<Json<FkResponse>, ApiError> {
     let arm = match state.arms.resolve(request.arm) {
         Some(ArmInput::Urdf(urdf)) => {
-            let robot = state.on_pool(move || urdf.build()).await?.map_err(invalid)?;
+            // Built (or taken from the cache) off the runtime, outside the pool: FK itself is cheap.
+            let robot = state.off_runtime(move || robot_cache::build_cached(&urdf)).await?.map_err(invalid)?;
             robot.validate_joints("joints", &request.joints).map_err(invalid)?;
             let (frames, flange) = robot.chain.frames(&request.joints);
             let frames = frames.iter().map(FramePose::from).collect();
@@ -211,11 +213,10 @@ pub async fn ik(
     let (seed, method, variants) = (request.seed, request.method, request.variants);
     let arm = match state.arms.resolve(request.arm) {
         Some(ArmInput::Urdf(urdf)) => {
+            // A bad arm is refused before the pool; the numeric search runs on it.
+            let robot = state.off_runtime(move || robot_cache::build_cached(&urdf)).await?.map_err(invalid)?;
             let result = state
-                .on_pool(move || {
-                    let robot = urdf.build()?;
-                    crate::kinematics::ik_robot::solve_robot(&robot, &target, seed.as_deref(), method)
-                })
+                .on_pool(move || crate::kinematics::ik_robot::solve_robot(&robot, &target, seed.as_deref(), method))
                 .await?;
             return ik_answer(result.map_err(invalid)?);
         }
@@ -284,6 +285,13 @@ pub async fn workspace(
         return Err(ApiError::invalid(format!("point[{k}]"), format!("must be finite within ±{MAX_COORDINATE_MM} mm")));
     }
     let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
+    // Checked before the pool, so a full pool never hides a bad request.
+    if !(1..=MAX_WORKSPACE_SAMPLES).contains(&samples) {
+        return Err(ApiError::invalid(
+            "samples",
+            format!("must be between 1 and {MAX_WORKSPACE_SAMPLES}, got {samples}"),
+        ));
+    }
     let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
     // `None` means the flag was raised: the deadline passed (or the client left) first.
     let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);

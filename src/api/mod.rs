@@ -14,6 +14,7 @@ pub mod exports;
 pub mod health;
 pub mod http_errors;
 pub mod http_metrics;
+pub mod idle;
 pub mod jobs;
 pub mod json;
 pub mod kinematics;

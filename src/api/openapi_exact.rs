@@ -14,7 +14,7 @@ use crate::kinematics::builtin::BUILTIN_ARMS;
 use crate::kinematics::tool_shapes::MAX_TOOL_SHAPES;
 use crate::limits;
 use crate::plan::Mode;
-use crate::plan::validate::{MAX_TOOL_SPEED, MIN_POPULATION};
+use crate::plan::validate::{MAX_TOOL_SPEED, MIN_POPULATION, MIN_TOOL_SPEED};
 use crate::scenarios;
 
 /// A finite coordinate (mm) within [`limits::MAX_COORDINATE_MM`].
@@ -177,7 +177,7 @@ fn integers(doc: &mut Value) {
     bound(doc, "BenchSpec", "algorithms", "uniqueItems", json!(true));
     bound(doc, "MbmProblem", "index", "maximum", json!(u64::MAX));
     bound(doc, "Endpoint", "branch", "maximum", json!(7));
-    bound(doc, "PlanRequest", "max_tool_speed", "exclusiveMinimum", json!(0));
+    bound(doc, "PlanRequest", "max_tool_speed", "minimum", json!(MIN_TOOL_SPEED));
     bound(doc, "PlanRequest", "max_tool_speed", "maximum", json!(MAX_TOOL_SPEED));
     // Query parameters: `offset` is any usize, `limit` 1 to MAX_PAGE.
     if let Some(Value::Array(params)) = doc.pointer_mut("/paths/~1v1~1jobs/get/parameters") {

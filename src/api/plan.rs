@@ -116,7 +116,11 @@ pub async fn plan(
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
     // Validate before queueing (once: the worker plans the spec): a request that can never
     // succeed is never told to retry.
-    let spec = PlanSpec::new(request).inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
+    // Off the async runtime and outside the pool: building a URDF arm can take seconds.
+    let spec = state
+        .off_runtime(move || PlanSpec::new(request))
+        .await?
+        .inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
     let result = plan_on_pool(&state, spec, deadline_ms).await?;
     let size = answer_size_hint(&result);
     Ok(PresizedJson(result, size))
@@ -185,14 +189,14 @@ struct Prepared {
     min_samples: f64,
 }
 
-fn prepare_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<Prepared, ApiError> {
+async fn prepare_item(state: &AppState, index: usize, value: serde_json::Value) -> Result<Prepared, ApiError> {
     let mut request: PlanRequest = from_value(value, &format!("requests[{index}]"))?;
     request.arm = state.arms.resolve(request.arm.take());
     let deadline_ms = state.config.deadline_ms(request.deadline_ms).map_err(|mut e| {
         e.detail.field = Some(format!("requests[{index}].deadline_ms"));
         e
     })?;
-    let spec = PlanSpec::new(request).map_err(|e| {
+    let spec = state.off_runtime(move || PlanSpec::new(request)).await?.map_err(|e| {
         count_size_refusal(state, "/v1/plan/batch", &e);
         prefixed(ApiError::from(e), index)
     })?;
@@ -271,8 +275,10 @@ pub async fn batch(
     if n == 0 || n > MAX_BATCH {
         return Err(ApiError::invalid("requests", format!("must hold 1 to {MAX_BATCH} plan requests, got {n}")));
     }
-    let prepared: Vec<_> =
-        batch.requests.into_iter().enumerate().map(|(i, value)| prepare_item(&state, i, value)).collect();
+    let prepared = futures_util::future::join_all(
+        batch.requests.into_iter().enumerate().map(|(i, value)| prepare_item(&state, i, value)),
+    )
+    .await;
     if let Err(e) = check_batch_samples(&prepared) {
         state.metrics.count_answer_too_large("/v1/plan/batch");
         return Err(e);

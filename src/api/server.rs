@@ -1,6 +1,8 @@
-//! The accept loop: every connection under a header-read timeout (which also bounds how long an
-//! idle keep-alive connection is kept) and a cap on concurrent connections, so that slow or
-//! idle clients cannot exhaust file descriptors or memory.
+//! The accept loop: every connection under a header-read timeout, an idle timeout (HTTP/1 and
+//! HTTP/2: a connection with no request in flight for the header timeout is closed, an h2
+//! client that only answers pings included), a body-read timeout, a bound on concurrent h2
+//! streams and a cap on concurrent connections, so that slow or idle clients cannot exhaust
+//! file descriptors or memory.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -15,12 +17,19 @@ use tokio::sync::{Semaphore, watch};
 use tower::ServiceExt;
 
 use super::http_errors::{ErrorBodies, limit_uri};
+use super::idle::{Activity, hold_until_sent};
 use super::metrics::Metrics;
 use super::peer;
 
 /// Default time a client has to send a request's complete headers (s), counted from the
 /// connection's start or from the end of the previous answer on a kept-alive connection.
 pub const DEFAULT_HEADER_TIMEOUT_SECS: u64 = 10;
+/// Default time a client has to send a request's whole body (s), counted from its headers.
+pub const DEFAULT_BODY_TIMEOUT_SECS: u64 = 30;
+/// Most concurrent HTTP/2 streams on one connection.
+pub const MAX_H2_STREAMS: u32 = 64;
+/// How long a connection closed for idleness may take to say goodbye (h2 `GOAWAY`).
+const IDLE_CLOSE_GRACE: Duration = Duration::from_secs(1);
 /// Default most concurrent connections; beyond that a new connection is closed at once.
 pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 /// Largest request head (request line + headers) in bytes; beyond that hyper answers 431.
@@ -35,13 +44,21 @@ pub struct ConnectionLimits {
     pub header_timeout: Duration,
     /// Most concurrent connections.
     pub max_connections: usize,
+    /// Time to receive a request's whole body once its headers arrived (`408` after it).
+    pub body_timeout: Duration,
 }
+
+/// The body-read timeout of the connection a request came on, as a request extension read by
+/// the JSON extractor ([`super::json::ApiJson`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BodyTimeout(pub Duration);
 
 impl Default for ConnectionLimits {
     fn default() -> Self {
         Self {
             header_timeout: Duration::from_secs(DEFAULT_HEADER_TIMEOUT_SECS),
             max_connections: DEFAULT_MAX_CONNECTIONS,
+            body_timeout: Duration::from_secs(DEFAULT_BODY_TIMEOUT_SECS),
         }
     }
 }
@@ -112,7 +129,8 @@ pub fn spawn(listener: TcpListener, app: Router, limits: ConnectionLimits, metri
         .timer(TokioTimer::new())
         .keep_alive_interval(limits.header_timeout)
         .keep_alive_timeout(limits.header_timeout)
-        .max_concurrent_streams(64)
+        .max_concurrent_streams(MAX_H2_STREAMS)
+        .max_pending_accept_reset_streams(MAX_H2_STREAMS as usize)
         .max_header_list_size(u32::try_from(MAX_HEADER_BYTES).unwrap_or(u32::MAX));
     let builder = Arc::new(builder);
     // Before the router: a request target over the limit is 414 with the error shape.
@@ -146,18 +164,37 @@ pub fn spawn(listener: TcpListener, app: Router, limits: ConnectionLimits, metri
             tokio::spawn(async move {
                 let closed = Arc::new(AtomicBool::new(false));
                 let watcher = tokio::spawn(peer::watch_socket(second, closed.clone()));
-                let service = TowerToHyperService::new(tower::service_fn(move |request| {
-                    let (app, closed) = (app.clone(), closed.clone());
-                    peer::scope(closed, app.oneshot(request))
-                }));
+                let activity = Activity::new();
+                let in_service = activity.clone();
+                let service =
+                    TowerToHyperService::new(tower::service_fn(move |mut request: axum::http::Request<_>| {
+                        let (app, closed, guard) = (app.clone(), closed.clone(), in_service.begin());
+                        request.extensions_mut().insert(BodyTimeout(limits.body_timeout));
+                        async move {
+                            let response = peer::scope(closed, app.oneshot(request)).await?;
+                            Ok::<_, std::convert::Infallible>(hold_until_sent(response, guard))
+                        }
+                    }));
                 let connection =
                     builder.serve_connection_with_upgrades(TokioIo::new(ErrorBodies::new(stream)), service);
                 tokio::pin!(connection);
-                tokio::select! {
-                    _ = connection.as_mut() => {}
-                    () = raised(&mut close_rx) => {
-                        connection.as_mut().graceful_shutdown();
-                        let _ = connection.as_mut().await;
+                let idle_limit = limits.header_timeout;
+                let check_every = (idle_limit / 4).max(Duration::from_millis(10));
+                loop {
+                    tokio::select! {
+                        _ = connection.as_mut() => break,
+                        () = raised(&mut close_rx) => {
+                            connection.as_mut().graceful_shutdown();
+                            let _ = connection.as_mut().await;
+                            break;
+                        }
+                        () = tokio::time::sleep(check_every) => {
+                            if activity.idle_for() >= idle_limit {
+                                connection.as_mut().graceful_shutdown();
+                                let _ = tokio::time::timeout(IDLE_CLOSE_GRACE, connection.as_mut()).await;
+                                break;
+                            }
+                        }
                     }
                 }
                 // The watcher's handle keeps the socket open: close it with the connection.

@@ -107,6 +107,8 @@ pub struct AppState {
     pub executor: Executor,
     /// Arms registered with `PUT /v1/arms/{name}`.
     pub arms: Arc<super::arm_store::ArmStore>,
+    /// Permits of [`AppState::off_runtime`]: validations running at once.
+    validators: Arc<tokio::sync::Semaphore>,
 }
 
 impl AppState {
@@ -118,6 +120,7 @@ impl AppState {
 
     /// State with any job store.
     pub fn with_store(config: ServiceConfig, store: Arc<dyn JobStore>) -> Self {
+        let workers = config.workers;
         let pool = Arc::new(WorkerPool::new(config.workers, config.queue));
         let jobs = Arc::new(JobRunner::new(store, pool));
         let metrics = Arc::new(Metrics::default());
@@ -129,12 +132,36 @@ impl AppState {
             metrics,
             shutdown: Arc::new(watch::channel(false).0),
             arms: Arc::new(super::arm_store::ArmStore::default()),
+            validators: Arc::new(tokio::sync::Semaphore::new(workers.max(1))),
         }
     }
 
     /// The same state with jobs in Redis (the pool stays this process's).
     pub fn with_redis(self, redis: Arc<RedisJobs>) -> Self {
         Self { backend: JobBackend::Redis(redis), ..self }
+    }
+
+    /// Runs a request's validation `f` (parsing and building a URDF arm, resolving a scene) on
+    /// tokio's blocking threads, as many at once as there are workers: off the async runtime
+    /// (`/healthz` keeps answering) and outside the worker pool, so that a request that can
+    /// never succeed gets its `422` even when every worker is busy and the queue is full. Given
+    /// up after the default deadline (`TIMED_OUT`); a panic is `INTERNAL`.
+    pub async fn off_runtime<T: Send + 'static>(&self, f: impl FnOnce() -> T + Send + 'static) -> Result<T, ApiError> {
+        let deadline_ms = self.config.default_deadline_ms.min(self.config.max_deadline_ms);
+        let work = async {
+            let permit =
+                self.validators.clone().acquire_owned().await.map_err(|_| ApiError::internal("validators closed"))?;
+            // The permit is held until the work ends, even when the answer was given up.
+            tokio::task::spawn_blocking(move || {
+                let _permit = permit;
+                f()
+            })
+            .await
+            .map_err(|_| ApiError::internal("a validation panicked"))
+        };
+        tokio::time::timeout(Duration::from_millis(deadline_ms), work)
+            .await
+            .unwrap_or_else(|_| Err(ApiError::timed_out(deadline_ms)))
     }
 
     /// Runs `f` on the worker pool (CPU work never runs on the async runtime) and awaits it;

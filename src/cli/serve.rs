@@ -77,6 +77,9 @@ pub struct ServeArgs {
     /// the previous answer; also how long an idle keep-alive connection is kept (s).
     #[arg(long, env = "EYRIE_HEADER_TIMEOUT_SECS", default_value_t = DEFAULT_HEADER_TIMEOUT_SECS)]
     pub header_timeout_secs: u64,
+    /// Time a client has to send a request's whole body once its headers arrived (s); `408` after.
+    #[arg(long, env = "EYRIE_BODY_TIMEOUT_SECS", default_value_t = server::DEFAULT_BODY_TIMEOUT_SECS)]
+    pub body_timeout_secs: u64,
     /// Most concurrent connections; a connection beyond that is closed at once.
     #[arg(long, env = "EYRIE_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS)]
     pub max_connections: usize,
@@ -167,12 +170,16 @@ impl ServeArgs {
         if self.header_timeout_secs == 0 {
             return Err("--header-timeout-secs must be at least 1".to_owned());
         }
+        if self.body_timeout_secs == 0 {
+            return Err("--body-timeout-secs must be at least 1".to_owned());
+        }
         if self.max_connections == 0 {
             return Err("--max-connections must be at least 1".to_owned());
         }
         Ok(ConnectionLimits {
             header_timeout: Duration::from_secs(self.header_timeout_secs),
             max_connections: self.max_connections,
+            body_timeout: Duration::from_secs(self.body_timeout_secs),
         })
     }
 }

@@ -33,8 +33,9 @@ pub enum ShapeKind {
 #[schema(example = json!({"id": "table", "shape": "box", "size": [800.0, 600.0, 40.0],
     "pose": {"position": [500.0, 0.0, -20.0], "quaternion": [0.0, 0.0, 0.0, 1.0]}}))]
 pub struct Obstacle {
-    /// A name, echoed in errors, collision reports and figures.
+    /// A name, echoed in errors, collision reports and figures; at most 128 printable characters.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(max_length = 128)]
     pub id: Option<String>,
     /// The shape; `sphere` when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -67,6 +68,10 @@ impl From<Sphere> for Obstacle {
         Self { center: Some(s.center), radius: Some(s.radius), ..Self::default() }
     }
 }
+
+/// Longest obstacle `id` (characters): an id is repeated in every per-configuration result, so
+/// it is bounded (a MoveIt object's parts get `<id>/primitives[k]`, within the same bound).
+pub const MAX_OBSTACLE_ID: usize = 128;
 
 /// What an obstacle is once validated: a sphere (the fast path) or any other solid.
 #[derive(Debug, Clone)]
@@ -158,6 +163,14 @@ impl Obstacle {
     /// Validates obstacle `index` (its field is `field`, e.g. `obstacles[3]`) and builds it.
     /// Coordinates and lengths must be finite and within `max` (mm).
     pub fn build(&self, field: &str, index: usize, max: Real) -> Result<Built, GeometryError> {
+        if let Some(id) = &self.id
+            && (id.chars().count() > MAX_OBSTACLE_ID || id.chars().any(char::is_control))
+        {
+            return Err(GeometryError::invalid(
+                format!("{field}.id"),
+                format!("must be at most {MAX_OBSTACLE_ID} printable characters, got {}", id.chars().count()),
+            ));
+        }
         let pose = match &self.pose {
             Some(p) => {
                 p.check(&format!("{field}.pose"), max)?;

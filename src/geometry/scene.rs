@@ -20,6 +20,10 @@ pub struct SceneObstacles {
     pub ignored: Vec<String>,
 }
 
+/// Longest MoveIt object `id` (characters): with a part's suffix it stays within
+/// [`super::obstacle::MAX_OBSTACLE_ID`].
+pub const MAX_SCENE_ID: usize = super::obstacle::MAX_OBSTACLE_ID - 32;
+
 fn invalid(field: &str, message: impl Into<String>) -> GeometryError {
     GeometryError::invalid(field, message)
 }
@@ -205,6 +209,9 @@ pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles,
             out.ignored.push(format!("{of}.{key}"));
         }
         let id = o.get("id").and_then(Value::as_str).unwrap_or_default().to_owned();
+        if id.chars().count() > MAX_SCENE_ID {
+            return Err(invalid(&format!("{of}.id"), format!("must be at most {MAX_SCENE_ID} characters")));
+        }
         let base = o.get("pose").map_or(Ok(Pose::default()), |p| pose(&format!("{of}.pose"), p))?;
         let prims = array(&format!("{of}.primitives"), o.get("primitives"))?;
         let prim_poses = poses(&format!("{of}.primitive_poses"), o.get("primitive_poses"), prims.len())?;

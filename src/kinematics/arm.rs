@@ -10,8 +10,7 @@ use crate::math::{Iso3, Real, TAU, UnitQuat, Vec3};
 
 /// Most joints an arm may have.
 pub const MAX_JOINTS: usize = 12;
-/// Longest joint name (characters).
-pub const MAX_JOINT_NAME: usize = 64;
+pub use super::names::MAX_JOINT_NAME;
 /// Largest length (mm) accepted anywhere in an arm description: ±10 m.
 pub const MAX_LENGTH_MM: Real = 10_000.0;
 
@@ -231,8 +230,8 @@ impl ArmSpec {
             same_len(&format!("{prefix}.joint_names"), names.len(), n)?;
             for (i, name) in names.iter().enumerate() {
                 let field = format!("{prefix}.joint_names[{i}]");
-                if name.is_empty() || name.chars().count() > MAX_JOINT_NAME || name.chars().any(char::is_control) {
-                    return Err(KinematicsError::field(field, "must be 1 to 64 printable characters"));
+                if let Err(why) = super::names::check_joint_name(name) {
+                    return Err(KinematicsError::field(field, why));
                 }
                 if names[..i].contains(name) {
                     return Err(KinematicsError::field(

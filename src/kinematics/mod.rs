@@ -18,6 +18,7 @@ pub mod ik_robot;
 pub mod ik_types;
 pub mod jacobian;
 pub mod joint_wrap;
+pub mod names;
 pub mod plan_robot;
 pub mod pose_error;
 pub mod reach;
@@ -31,6 +32,7 @@ pub mod tool_shapes;
 pub mod ur_geometry;
 pub mod urdf;
 pub mod workspace;
+pub mod xml_depth;
 
 pub use arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use arm_input::{ArmInput, UrdfArm};

@@ -4,7 +4,9 @@
 //! An entry is found by a hash of the whole [`UrdfArm`] and then compared field by field, so a
 //! hit is always the model of an equal input: building is a pure function of the input, and a
 //! cached model is the model a fresh build would give, bit for bit. The cache holds the
-//! [`CACHE_ENTRIES`] most recently used robots whose input is at most [`CACHE_MAX_BYTES`].
+//! [`CACHE_ENTRIES`] most recently used robots whose input is at most [`CACHE_MAX_BYTES`], and
+//! besides them every pinned robot (an arm registered with `PUT /v1/arms/{name}`: built once at
+//! registration, whatever its size, and kept while a [`Pinned`] guard lives).
 
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::sync::{Arc, Mutex};
@@ -24,6 +26,63 @@ struct Entry {
 }
 
 static CACHE: Mutex<Vec<Entry>> = Mutex::new(Vec::new());
+
+/// Pinned robots, each with the number of guards that hold it.
+static PINNED: Mutex<Vec<(Entry, usize)>> = Mutex::new(Vec::new());
+
+/// Keeps a robot's model built while it lives ([`pin`]); dropping it releases the pin.
+#[derive(Debug)]
+pub struct Pinned {
+    hash: u64,
+    model: Arc<RobotModel>,
+}
+
+impl Pinned {
+    /// The pinned robot's model.
+    pub fn model(&self) -> &Arc<RobotModel> {
+        &self.model
+    }
+}
+
+impl Drop for Pinned {
+    fn drop(&mut self) {
+        let mut pinned = PINNED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(k) = pinned.iter().position(|(e, _)| e.hash == self.hash && Arc::ptr_eq(&e.model, &self.model)) {
+            pinned[k].1 -= 1;
+            if pinned[k].1 == 0 {
+                pinned.swap_remove(k);
+            }
+        }
+    }
+}
+
+/// The pinned model of an input equal to `input`, if any.
+fn find_pinned(hash: u64, input: &UrdfArm) -> Option<Arc<RobotModel>> {
+    let pinned = PINNED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    pinned.iter().find(|(e, _)| e.hash == hash && e.input == *input).map(|(e, _)| Arc::clone(&e.model))
+}
+
+/// Builds `input` (or takes its cached or pinned model) and pins it: [`build_cached`] finds it
+/// while the guard lives, at any size. Call it off the async runtime: a build can take seconds.
+pub fn pin(input: &UrdfArm) -> Result<Pinned, KinematicsError> {
+    let hash = content_hash(input);
+    let model = match find_pinned(hash, input) {
+        Some(model) => model,
+        None if input_bytes(input) <= CACHE_MAX_BYTES => build_cached(input)?,
+        None => Arc::new(input.build()?),
+    };
+    let mut pinned = PINNED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    match pinned.iter_mut().find(|(e, _)| e.hash == hash && e.input == *input) {
+        Some((entry, count)) => {
+            *count += 1;
+            Ok(Pinned { hash, model: Arc::clone(&entry.model) })
+        }
+        None => {
+            pinned.push((Entry { hash, input: input.clone(), model: Arc::clone(&model) }, 1));
+            Ok(Pinned { hash, model })
+        }
+    }
+}
 
 /// Text bytes of `input`.
 fn input_bytes(input: &UrdfArm) -> usize {
@@ -48,10 +107,13 @@ fn content_hash(input: &UrdfArm) -> u64 {
 /// The model of `input`: from the cache when an equal input was built lately, else built
 /// (and kept when it is small enough). Errors are not kept.
 pub fn build_cached(input: &UrdfArm) -> Result<Arc<RobotModel>, KinematicsError> {
+    let hash = content_hash(input);
+    if let Some(model) = find_pinned(hash, input) {
+        return Ok(model);
+    }
     if input_bytes(input) > CACHE_MAX_BYTES {
         return input.build().map(Arc::new);
     }
-    let hash = content_hash(input);
     {
         let mut cache = CACHE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Some(k) = cache.iter().position(|e| e.hash == hash && e.input == *input) {
@@ -102,6 +164,22 @@ mod tests {
         let other = build_cached(&slower).unwrap();
         assert!(!Arc::ptr_eq(&first, &other));
         assert_eq!(other.max_acceleration, vec![2.0]);
+    }
+
+    #[test]
+    fn a_pinned_robot_is_found_at_any_size_until_its_last_guard_goes() {
+        let mut big = arm(TWO_LINKS);
+        // Over the cache's size bound, so only the pin can keep it.
+        big.meshes.insert("unused.stl".to_owned(), "AAAA".repeat(CACHE_MAX_BYTES / 4 + 1));
+        let first = pin(&big).unwrap();
+        let second = pin(&big).unwrap();
+        assert!(Arc::ptr_eq(first.model(), second.model()));
+        assert!(Arc::ptr_eq(&build_cached(&big).unwrap(), first.model()));
+        let model = Arc::clone(first.model());
+        drop(first);
+        assert!(Arc::ptr_eq(&build_cached(&big).unwrap(), &model), "one guard still holds it");
+        drop(second);
+        assert!(!Arc::ptr_eq(&build_cached(&big).unwrap(), &model), "built afresh once unpinned");
     }
 
     #[test]

@@ -5,6 +5,7 @@ use roxmltree::{Document, Node};
 
 use super::KinematicsError;
 use super::fk::Frame;
+use crate::limits::MIN_JOINT_VELOCITY;
 use crate::math::{Mat3, Real, Vec3};
 
 /// Largest URDF text accepted (bytes).
@@ -13,6 +14,9 @@ pub const MAX_URDF_BYTES: usize = 1 << 20;
 pub const MAX_URDF_LINKS: usize = 512;
 /// Most `<collision>` elements in one URDF.
 pub const MAX_URDF_COLLISIONS: usize = 4096;
+
+/// Largest `<limit velocity>` of a movable joint (rad/s), as for a D-H arm's `max_velocity`.
+pub const MAX_JOINT_VELOCITY: Real = 1.0e6;
 
 /// Millimetres per metre.
 const MM: Real = 1000.0;
@@ -231,6 +235,8 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, Kine
     let name = node.attribute("name").ok_or_else(|| err("a <joint> has no name"))?.to_owned();
     let kind = kind(node.attribute("type").unwrap_or(""), &name)?;
     let what = format!("joint \"{name}\"");
+    // Joint names become CSV columns: refuse what would break one or run as a formula.
+    super::names::check_joint_name(&name).map_err(|why| err(format!("{what}: {why}")))?;
     let axis = match child(node, "axis").and_then(|a| a.attribute("xyz")) {
         Some(t) => {
             let a = Vec3::from(triple(t, &format!("{what} axis"))?);
@@ -251,6 +257,16 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, Kine
         _ => None,
     };
     let velocity = match limit.filter(|l| l.attribute("velocity").is_some()) {
+        // A movable joint's limit is used by every plan: refuse at once what no plan accepts.
+        Some(l) if matches!(kind, JointKind::Revolute | JointKind::Continuous) => {
+            let v = number(l, "velocity", &what)?;
+            if !(MIN_JOINT_VELOCITY..=MAX_JOINT_VELOCITY).contains(&v) {
+                return Err(err(format!(
+                    "{what}: <limit velocity> must be between {MIN_JOINT_VELOCITY} and {MAX_JOINT_VELOCITY} rad/s, got {v}"
+                )));
+            }
+            Some(v)
+        }
         Some(l) => Some(number(l, "velocity", &what)?).filter(|&v| v > 0.0),
         None => None,
     };
@@ -271,6 +287,12 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, Kine
 pub(crate) fn robot_document(text: &str, err: fn(String) -> KinematicsError) -> Result<Document<'_>, KinematicsError> {
     if text.len() > MAX_URDF_BYTES {
         return Err(err(format!("is {} bytes, more than the {MAX_URDF_BYTES} allowed", text.len())));
+    }
+    if let Err(depth) = super::xml_depth::max_depth(text, super::xml_depth::MAX_XML_DEPTH) {
+        return Err(err(format!(
+            "elements are nested {depth} deep or more; at most {} levels are allowed",
+            super::xml_depth::MAX_XML_DEPTH
+        )));
     }
     let doc = Document::parse(text).map_err(|e| err(format!("malformed XML: {e}")))?;
     let robot = doc.root_element();

@@ -42,6 +42,10 @@ fn mesh_path(folder: &Path, filename: &str) -> PathBuf {
 pub fn urdf_arm_from_files(urdf: &Path, srdf: Option<&Path>, group: Option<&str>) -> Result<UrdfArm, MbmError> {
     let text = read_text(urdf)?;
     let srdf_text = srdf.map(read_text).transpose()?;
+    let deepest = crate::kinematics::xml_depth::MAX_XML_DEPTH;
+    if crate::kinematics::xml_depth::max_depth(&text, deepest).is_err() {
+        return Err(MbmError::field(urdf, ".", format!("nests elements more than {deepest} deep")));
+    }
     let doc = roxmltree::Document::parse(&text).map_err(|e| MbmError::field(urdf, ".", format!("is not XML: {e}")))?;
     let folder = urdf.parent().unwrap_or_else(|| Path::new("."));
     let mut meshes = BTreeMap::new();

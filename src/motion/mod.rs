@@ -6,6 +6,7 @@ pub mod arm_objective;
 pub mod arm_plan;
 pub mod blend;
 pub mod certificate;
+pub mod clearance_bound;
 pub mod collision;
 pub mod deliver;
 pub mod endpoint;

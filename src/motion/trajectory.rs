@@ -35,7 +35,8 @@ pub struct Trajectory {
     pub points: Vec<TrajectoryPoint>,
     /// Total duration (s).
     pub duration: Real,
-    /// Smallest distance from any link capsule to any sphere surface over the whole motion,
-    /// less the clearance (mm); `null` when there is no obstacle.
+    /// Smallest distance from any link body to any obstacle surface at the trajectory's
+    /// samples, less the clearance (mm): a sampled value (`path.min_clearance` is the bound);
+    /// `null` when there is no obstacle.
     pub min_clearance: Option<Real>,
 }

@@ -10,6 +10,7 @@ use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::kinematics::{ArmSpec, RobotModel};
 use crate::math::Real;
 use crate::motion::arm_plan::{ArmSettings, plan_arm};
+use crate::motion::clearance_bound::min_clearance_bound;
 use crate::motion::collision::CollisionModel;
 use crate::motion::deliver::deliver_certified;
 use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
@@ -45,13 +46,28 @@ pub fn polyline_length(points: &[[Real; 3]]) -> Real {
 /// The report of a certified joint path: tool points at the waypoints, the tool's arc length.
 fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance: Real, free: bool) -> PathReport {
     let mut pts = Vec::new();
+    // A lower bound along the straight joint motions, never above the planner's samples.
+    let bound = min_clearance_bound(model, joints).map_or(min_clearance, |b| b.min(min_clearance));
     PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
         length: polyline_length(&tool_points(model, joints, REPORT_STEP_MM)),
-        min_clearance: min_clearance.is_finite().then_some(min_clearance),
+        min_clearance: bound.is_finite().then_some(bound),
         collision_free: free,
         joints: Some(joints.to_vec()),
     }
+}
+
+/// `DT_INCREASED` when the trajectory was sampled every `used` s instead of the `requested`
+/// period (s), to keep within [`crate::limits::MAX_TRAJECTORY_POINTS`] samples.
+pub(super) fn dt_warning(requested: Real, used: Real) -> Option<super::Warning> {
+    (used > requested).then(|| super::Warning {
+        code: "DT_INCREASED".into(),
+        message: format!(
+            "the sample period grew from {requested} s to {used:.6} s to keep within {} samples",
+            crate::limits::MAX_TRAJECTORY_POINTS
+        ),
+        details: json!({ "dt": requested, "dt_used": used }),
+    })
 }
 
 pub(super) fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
@@ -138,25 +154,10 @@ pub fn plan_arm_mode(
         details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
         message,
     })?;
-    let mut warnings = Vec::new();
-    if delivered.dt > request.dt {
-        warnings.push(super::Warning {
-            code: "DT_INCREASED".into(),
-            message: format!(
-                "the sample period grew from {} s to {:.6} s to keep within {} samples",
-                request.dt,
-                delivered.dt,
-                crate::limits::MAX_TRAJECTORY_POINTS
-            ),
-            details: json!({ "dt": request.dt, "dt_used": delivered.dt }),
-        });
-    }
+    let warnings: Vec<_> = dt_warning(request.dt, delivered.dt).into_iter().collect();
     let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
     let optimizer_path = if plan.optimizer_joints == plan.joints && plan.optimizer_free {
-        PathReport {
-            min_clearance: plan.optimizer_min_clearance.is_finite().then_some(plan.optimizer_min_clearance),
-            ..path.clone()
-        }
+        path.clone()
     } else {
         joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free)
     };

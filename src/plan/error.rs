@@ -25,8 +25,10 @@ pub enum PlanError {
     StartInCollision {
         /// Index of the sphere in `obstacles`.
         sphere: usize,
-        /// In arm mode, the index of the link capsule that hits it.
+        /// In arm mode, the index of the link that carries the tool point inside it.
         link: Option<usize>,
+        /// That link's name: the URDF link, or `tool` for a D-H arm.
+        link_name: Option<String>,
         /// Distance from the sphere's surface (mm, negative inside).
         distance: f64,
     },
@@ -35,8 +37,10 @@ pub enum PlanError {
     GoalInCollision {
         /// Index of the sphere in `obstacles`.
         sphere: usize,
-        /// In arm mode, the index of the link capsule that hits it.
+        /// In arm mode, the index of the link that carries the tool point inside it.
         link: Option<usize>,
+        /// That link's name: the URDF link, or `tool` for a D-H arm.
+        link_name: Option<String>,
         /// Distance from the sphere's surface (mm, negative inside).
         distance: f64,
     },
@@ -211,9 +215,9 @@ impl PlanError {
                 details.insert("segment".into(), json!(index));
                 Some(Value::Object(details))
             }
-            PlanError::StartInCollision { sphere, link, distance }
-            | PlanError::GoalInCollision { sphere, link, distance } => {
-                Some(json!({ "sphere": sphere, "link": link, "distance_mm": distance }))
+            PlanError::StartInCollision { sphere, link, link_name, distance }
+            | PlanError::GoalInCollision { sphere, link, link_name, distance } => {
+                Some(json!({ "sphere": sphere, "link": link, "link_name": link_name, "distance_mm": distance }))
             }
             PlanError::StartUnreachable { details, .. }
             | PlanError::GoalUnreachable { details, .. }

@@ -11,6 +11,7 @@ use super::validate::Validated;
 use super::{Endpoint, PathReport, PlanError, PlanRequest, PlanResult};
 use crate::kinematics::ArmSpec;
 use crate::math::{Iso3, Real, Vec3};
+use crate::motion::clearance_bound::min_clearance_bound;
 use crate::motion::collision::CollisionModel;
 use crate::motion::deliver::Delivered;
 use crate::motion::endpoint::{Kinematics, orientation_of, quaternion, resolve_joints};
@@ -80,11 +81,16 @@ pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> R
         max_tool_speed: request.max_tool_speed,
     };
     let (joints, delivered, line) = lin_motion((arm, kin), &model, &start, &valid.goal, &settings)?;
+    let warnings = super::arm::dt_warning(request.dt, delivered.dt).into_iter().collect();
     let mut pts = Vec::new();
     let path = PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
         length: polyline_length(&tool_points(&model, &joints, 2.0)),
-        min_clearance: delivered.trajectory.min_clearance,
+        // A lower bound along the joint path, never above the trajectory's samples.
+        min_clearance: match (min_clearance_bound(&model, &joints), delivered.trajectory.min_clearance) {
+            (Some(b), Some(c)) => Some(b.min(c)),
+            (b, c) => b.or(c),
+        },
         collision_free: true,
         joints: Some(joints),
     };
@@ -101,7 +107,7 @@ pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> R
         jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
         trajectory: Some(delivered.trajectory),
         tool_path: Some(delivered.tool_path),
-        warnings: Vec::new(),
+        warnings,
         obstacles: valid.obstacles.clone(),
         refine_evaluations: 0,
         details: None,

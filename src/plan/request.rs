@@ -112,7 +112,7 @@ pub struct PlanRequest {
     /// 0.1 mrad at every sample.
     #[serde(default)]
     pub motion: Motion,
-    /// Largest tool speed (mm/s) of a `lin` motion, in (0, 10,000].
+    /// Largest tool speed (mm/s) of a `lin` motion, 1 to 10,000.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_tool_speed: Option<Real>,
     /// A sequence of goals planned as one continuous trajectory, instead of `goal` (give

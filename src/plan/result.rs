@@ -20,6 +20,8 @@ pub struct PathReport {
     /// Smallest distance from the path (point mode) or any link body (arm mode) to any
     /// obstacle surface, less the clearance, and in arm mode with `self_collision` also between
     /// the checked link pairs (mm); negative means penetration; `null` when nothing is checked.
+    /// In arm mode a certified lower bound over the straight joint motions between the
+    /// waypoints (within 0.05 mm of the smallest value measured), never a sampled value.
     pub min_clearance: Option<Real>,
     /// True when no segment comes closer to a sphere than radius + clearance, eq. (27).
     pub collision_free: bool,

@@ -53,15 +53,29 @@ pub fn min_joint_time(distance: Real, v: Real, a: Real) -> Real {
     if d * a >= v * v { d / v + v / a } else { 2.0 * (d / a).sqrt() }
 }
 
+/// Shortest rest-to-rest time (s) to move one joint by `distance` rad under jerk `j` (rad/s³)
+/// alone: the four-phase jerk bang-bang covers `j T³ / 32`, so `T = (32 d / j)^(1/3)`. With
+/// velocity and acceleration limits as well the motion only takes longer.
+pub fn min_jerk_time(distance: Real, j: Real) -> Real {
+    (32.0 * distance.abs() / j).cbrt()
+}
+
 /// A lower bound on the duration (s) of any motion from joints `start` to `goal` at rest at
-/// both ends: every joint must cover at least its own distance.
+/// both ends: every joint must cover at least its own distance, under its velocity and
+/// acceleration limits and, when the trajectory is jerk-limited, its jerk limit (scaled as the
+/// timing scales it, by `acceleration_scaling`).
 pub fn min_duration(request: &PlanRequest, arm: &ArmSpec, start: &[Real], goal: &[Real]) -> Real {
     let (vs, acc) = (request.velocity_scaling, request.acceleration_scaling);
+    let jerk = |k: usize| arm.max_jerk.as_ref().and_then(|j| j.get(k)).map(|j| j * acc);
     start
         .iter()
         .zip(goal)
         .zip(arm.max_velocity.iter().zip(&arm.max_acceleration))
-        .map(|((s, g), (v, a))| min_joint_time(g - s, v * vs, a * acc))
+        .enumerate()
+        .map(|(k, ((s, g), (v, a)))| {
+            let time = min_joint_time(g - s, v * vs, a * acc);
+            jerk(k).map_or(time, |j| time.max(min_jerk_time(g - s, j)))
+        })
         .fold(0.0, Real::max)
 }
 
@@ -117,6 +131,20 @@ mod tests {
         // Trapezoid: d = 1, v = 3, a = 10 → 1/3 + 0.3 s.
         assert!((min_joint_time(-1.0, 3.0, 10.0) - (1.0 / 3.0 + 0.3)).abs() < 1e-12);
         assert_eq!(min_joint_time(0.0, 3.0, 10.0), 0.0);
+    }
+
+    #[test]
+    fn the_jerk_bound_is_the_four_phase_bang_bang() {
+        // j = 1 rad/s³ for T = 4 s: four phases of 1 s cover j T³ / 32 = 2 rad.
+        assert!((min_jerk_time(2.0, 1.0) - 4.0).abs() < 1e-12);
+        let jerky = ArmSpec { max_jerk: Some(vec![1e-3; 6]), ..ArmSpec::default() };
+        let (start, goal) = (vec![0.0; 6], vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let request = PlanRequest { dt: 0.001, ..PlanRequest::default() };
+        // (32 / 1e-3)^(1/3) ≈ 31.7 s: 31,748 samples of 1 ms, where velocity and acceleration
+        // alone would allow about 0.7 s.
+        let t = min_duration(&request, &jerky, &start, &goal);
+        assert!((t - 32_000f64.cbrt()).abs() < 1e-9, "{t}");
+        assert!(min_duration(&request, &ArmSpec::default(), &start, &goal) < 1.0);
     }
 
     #[test]

@@ -15,6 +15,9 @@ use crate::scenarios;
 pub const MIN_POPULATION: usize = 2;
 /// Largest `max_tool_speed` a request may ask for (mm/s).
 pub const MAX_TOOL_SPEED: Real = 10_000.0;
+/// Smallest `max_tool_speed` a request may ask for (mm/s): slower lines would take days and
+/// their answers would be absurd (a metre at 1 mm/s already takes 17 minutes).
+pub const MIN_TOOL_SPEED: Real = 1.0;
 
 /// A request after validation: everything resolved and checked.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -149,6 +152,18 @@ pub fn sphere_containing(p: &[Real; 3], obstacles: &[Sphere], clearance: Real) -
     })
 }
 
+/// The link carrying the tool point, as collision reports number and name links: for a URDF
+/// arm the last link (document order) rigid with the chain's tip frame, for a D-H arm `tool`.
+fn tool_link(arm: &ArmSpec, robot: Option<&PlanRobot>) -> Option<(usize, String)> {
+    match robot {
+        Some(r) => {
+            let m = r.model();
+            m.links.iter().enumerate().rev().find(|(_, l)| l.frame == m.dof()).map(|(k, l)| (k, l.name.clone()))
+        }
+        None => Some((2 * arm.dof(), "tool".to_owned())),
+    }
+}
+
 /// Validates `request` and resolves its scenario, arm and endpoints.
 pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     let scenario = match &request.scenario {
@@ -199,9 +214,12 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         return Err(PlanError::invalid("dt", format!("must be between {MIN_DT} and {MAX_DT} s, got {}", request.dt)));
     }
     if let Some(v) = request.max_tool_speed
-        && !(v.is_finite() && v > 0.0 && v <= MAX_TOOL_SPEED)
+        && !(v.is_finite() && (MIN_TOOL_SPEED..=MAX_TOOL_SPEED).contains(&v))
     {
-        return Err(PlanError::invalid("max_tool_speed", format!("must be in (0, {MAX_TOOL_SPEED}] mm/s, got {v}")));
+        return Err(PlanError::invalid(
+            "max_tool_speed",
+            format!("must be between {MIN_TOOL_SPEED} and {MAX_TOOL_SPEED} mm/s, got {v}"),
+        ));
     }
     super::size::check_limits(request, &arm)?;
     let start_point = check_endpoint("start", &start, &arm, robot.as_ref())?;
@@ -222,11 +240,16 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     if let (Some(s), Some(g)) = (&start.joints, &goal.joints) {
         super::size::check_samples(request, &arm, s, g)?;
     }
+    // In arm mode the tool point is on a link of the arm: name it.
+    let (link, link_name) = match mode {
+        Mode::Arm => tool_link(&arm, robot.as_ref()).map_or((None, None), |(k, name)| (Some(k), Some(name))),
+        Mode::Point => (None, None),
+    };
     if let Some((sphere, distance)) = world.containing(&start_point, clearance) {
-        return Err(PlanError::StartInCollision { sphere, link: None, distance });
+        return Err(PlanError::StartInCollision { sphere, link, link_name, distance });
     }
     if let Some((sphere, distance)) = world.containing(&goal_point, clearance) {
-        return Err(PlanError::GoalInCollision { sphere, link: None, distance });
+        return Err(PlanError::GoalInCollision { sphere, link, link_name, distance });
     }
     Ok(Validated {
         mode,
