@@ -198,6 +198,12 @@ async fn a_long_obstacle_id_is_refused_before_any_configuration_is_checked() {
     let answer = post(&app, "/v1/collision", &ok).await;
     assert_eq!(answer.status, StatusCode::OK, "{}", answer.text);
     assert_eq!(answer.body["results"][0]["closest"]["obstacle_id"].as_str().map(str::len), Some(128));
+    // A URDF link name is repeated in every verdict too: bounded at registration.
+    let long_link = small_urdf().replace("name=\"arm\"", &format!("name=\"{}\"", "l".repeat(5000)));
+    let long_link = long_link.replace("child link=\"arm\"", &format!("child link=\"{}\"", "l".repeat(5000)));
+    let answer = send(&app, Method::PUT, "/v1/arms/long", &json!({ "urdf": long_link })).await;
+    assert_eq!(answer.status, StatusCode::UNPROCESSABLE_ENTITY, "{}", &answer.text[..answer.text.len().min(300)]);
+    assert!(answer.text.contains("128"), "{}", &answer.text[..answer.text.len().min(300)]);
 }
 
 /// A binary STL of a UV sphere of radius 0.2 m, `stacks × slices × 2` triangles.
@@ -238,7 +244,7 @@ fn heavy_arm() -> Value {
         <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
         <limit lower="-3" upper="3" velocity="1" effort="1"/></joint></robot>"#;
     let mesh = base64::engine::general_purpose::STANDARD.encode(sphere_stl(200, 250));
-    json!({ "urdf": urdf, "meshes": { "a.stl": mesh, "b.stl": mesh.clone() } })
+    json!({ "urdf": urdf, "meshes": { "a.stl": mesh, "b.stl": mesh } })
 }
 
 /// The longest `/healthz` answer (ms) while `work` runs, probing every 10 ms.
@@ -533,7 +539,9 @@ async fn the_reported_clearance_is_a_lower_bound_of_a_dense_independent_check() 
     // The arm given explicitly, so that the check below measures the very same bodies.
     let arm = get(&app, "/v1/arms/default").await.body;
     for scenario in ["arm/a3", "arm/a6"] {
-        let plan = post(&app, "/v1/plan", &json!({ "scenario": scenario, "arm": arm, "seed": 3 })).await;
+        let plan =
+            post(&app, "/v1/plan", &json!({ "scenario": scenario, "arm": arm, "seed": 3, "deadline_ms": 120_000 }))
+                .await;
         assert_eq!(plan.status, StatusCode::OK, "{scenario}: {}", &plan.text[..plan.text.len().min(600)]);
         let reported = plan.body["path"]["min_clearance"].as_f64().expect("a clearance");
         let joints: Vec<Vec<f64>> = serde_json::from_value(plan.body["path"]["joints"].clone()).expect("joints");

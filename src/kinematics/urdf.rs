@@ -15,6 +15,8 @@ pub const MAX_URDF_LINKS: usize = 512;
 /// Most `<collision>` elements in one URDF.
 pub const MAX_URDF_COLLISIONS: usize = 4096;
 
+/// Longest link name (characters).
+pub const MAX_LINK_NAME: usize = 128;
 /// Largest `<limit velocity>` of a movable joint (rad/s), as for a D-H arm's `max_velocity`.
 pub const MAX_JOINT_VELOCITY: Real = 1.0e6;
 
@@ -310,6 +312,13 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
     let mut collisions = 0usize;
     for node in robot.children().filter(|n| n.has_tag_name("link")) {
         let name = node.attribute("name").ok_or_else(|| err("a <link> has no name"))?.to_owned();
+        // A link name is repeated in every `/v1/collision` verdict: bounded.
+        if name.chars().count() > MAX_LINK_NAME || name.chars().any(char::is_control) {
+            return Err(err(format!(
+                "a <link> name must be at most {MAX_LINK_NAME} printable characters, got {}",
+                name.chars().count()
+            )));
+        }
         if links.iter().any(|l: &UrdfLink| l.name == name) {
             return Err(err(format!("link \"{name}\" is defined twice")));
         }
