@@ -63,7 +63,7 @@ fn every_route_error_code_and_limit_is_documented() {
         }
     }
     let codes = doc["components"]["schemas"]["ErrorCode"]["enum"].as_array().expect("ErrorCode enum");
-    assert_eq!(codes.len(), 15);
+    assert_eq!(codes.len(), 17);
     assert!(codes.iter().any(|c| c == ErrorCode::PayloadTooLarge.as_str()));
     for (name, value, _) in limit_table() {
         assert_eq!(doc["info"]["x-limits"][name], value, "{name}");
