@@ -1,16 +1,36 @@
 //! Arms registered at run time (`PUT /v1/arms/{name}`), bounded in number and size: in this
 //! process's memory by default (lost on restart, unknown to other replicas), or with
-//! `--store redis://...` in Redis, shared by every replica and kept across restarts. An arm is
-//! stored as registered; a replica keeps the last revision it read of each name, so a plan
-//! reads only the revision number from Redis while the arm is unchanged. A job captures its
-//! arm by value when it is accepted, so replacing an arm never changes a job already accepted.
+//! `--store redis://...` in Redis, shared by every replica and kept across restarts. Each arm is
+//! built once, at registration, off the async runtime: its summary is stored beside it for the
+//! listings, and in memory a URDF arm's model stays pinned in the robot cache, so no read builds
+//! it again. A replica keeps the last revision it read of each name, so a plan reads only the
+//! revision number from Redis while the arm is unchanged. A job captures its arm by value when it
+//! is accepted, so replacing an arm never changes a job already accepted.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, PoisonError};
 
+use serde::{Deserialize, Serialize};
+
+use super::arm_summary::ArmSummary;
 use crate::jobs::redis::arms::{PutOutcome, RedisArms};
 use crate::kinematics::ArmInput;
 use crate::kinematics::robot::builtin::BUILTIN_ARMS;
+use crate::kinematics::robot::cache::Pinned;
+
+/// One registered arm: as sent, and its summary (made at registration).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Stored {
+    arm: ArmInput,
+    summary: ArmSummary,
+}
+
+/// One arm registered in memory: stored, and for a URDF arm the pin of its model.
+#[derive(Debug)]
+struct Registered {
+    stored: Stored,
+    _pin: Option<Pinned>,
+}
 
 /// Most registered arms.
 pub const MAX_ARMS: usize = 64;
@@ -22,7 +42,7 @@ pub const MAX_ARM_NAME: usize = 64;
 /// Why an arm cannot be stored or found.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ArmStoreError {
-    /// The name is not `[A-Za-z0-9_.-]{1,64}` or is a built-in name.
+    /// The name is not `[a-z0-9][a-z0-9_-]{0,63}` or is a built-in name.
     #[error("{0}")]
     BadName(String),
     /// The store is full.
@@ -39,8 +59,8 @@ pub enum ArmStoreError {
 /// Where the arms live.
 #[derive(Debug)]
 enum Backend {
-    Memory(Mutex<BTreeMap<String, ArmInput>>),
-    Redis { redis: RedisArms, seen: Mutex<BTreeMap<String, (u64, Arc<ArmInput>)>> },
+    Memory(Mutex<BTreeMap<String, Registered>>),
+    Redis { redis: RedisArms, seen: Mutex<BTreeMap<String, (u64, Arc<Stored>)>> },
 }
 
 /// The registered arms by name.
@@ -55,13 +75,17 @@ impl Default for ArmStore {
     }
 }
 
-/// Checks a name for registration.
+/// Checks a name for registration: lower case only (so `UR5` can never sit beside `ur5`), no
+/// dots (so no name is a path segment a client normalises away), a letter or digit first.
 pub fn check_name(name: &str) -> Result<(), ArmStoreError> {
-    if name.is_empty()
+    let first_ok = name.chars().next().is_some_and(|c| c.is_ascii_lowercase() || c.is_ascii_digit());
+    if !first_ok
         || name.len() > MAX_ARM_NAME
-        || !name.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        || !name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || matches!(c, '_' | '-'))
     {
-        return Err(ArmStoreError::BadName(format!("an arm name is 1 to {MAX_ARM_NAME} of A-Z a-z 0-9 _ - .")));
+        return Err(ArmStoreError::BadName(format!(
+            "an arm name is 1 to {MAX_ARM_NAME} of a-z 0-9 _ - (lower case, a letter or digit first)"
+        )));
     }
     if BUILTIN_ARMS.contains(&name) || name == "default" {
         return Err(ArmStoreError::BadName(format!("\"{name}\" is a built-in arm and cannot be replaced")));
@@ -84,10 +108,18 @@ impl ArmStore {
         matches!(self.backend, Backend::Redis { .. })
     }
 
-    /// Stores `arm` (already validated) under `name`; true when it replaced one.
-    pub async fn put(&self, name: &str, arm: ArmInput) -> Result<bool, ArmStoreError> {
+    /// Stores `arm` (already validated and built: its `summary`, and for a URDF arm the `pin`
+    /// of its model, kept while it is registered in memory) under `name`; true when it replaced one.
+    pub async fn put(
+        &self,
+        name: &str,
+        arm: ArmInput,
+        summary: ArmSummary,
+        pin: Option<Pinned>,
+    ) -> Result<bool, ArmStoreError> {
         check_name(name)?;
-        let json = serde_json::to_string(&arm).map_err(|e| ArmStoreError::Unavailable(e.to_string()))?;
+        let stored = Stored { arm, summary };
+        let json = serde_json::to_string(&stored).map_err(|e| ArmStoreError::Unavailable(e.to_string()))?;
         if json.len() > MAX_ARM_BYTES {
             return Err(ArmStoreError::TooLarge(json.len()));
         }
@@ -97,7 +129,7 @@ impl ArmStore {
                 if !arms.contains_key(name) && arms.len() >= MAX_ARMS {
                     return Err(ArmStoreError::Full);
                 }
-                Ok(arms.insert(name.to_owned(), arm).is_some())
+                Ok(arms.insert(name.to_owned(), Registered { stored, _pin: pin }).is_some())
             }
             Backend::Redis { redis, .. } => match redis.put(name, &json, MAX_ARMS).await.map_err(|e| down(&e))? {
                 PutOutcome::Added => Ok(false),
@@ -109,23 +141,33 @@ impl ArmStore {
 
     /// The arm registered as `name`.
     pub async fn get(&self, name: &str) -> Result<Option<ArmInput>, ArmStoreError> {
+        Ok(self.view(name).await?.map(|(arm, _)| arm))
+    }
+
+    /// The arm registered as `name` and its summary (made at registration).
+    pub async fn view(&self, name: &str) -> Result<Option<(ArmInput, ArmSummary)>, ArmStoreError> {
         match &self.backend {
-            Backend::Memory(arms) => Ok(arms.lock().unwrap_or_else(PoisonError::into_inner).get(name).cloned()),
+            Backend::Memory(arms) => Ok(arms
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .get(name)
+                .map(|r| (r.stored.arm.clone(), r.stored.summary.clone()))),
             Backend::Redis { redis, seen } => {
                 let Some(rev) = redis.revision(name).await.map_err(|e| down(&e))? else { return Ok(None) };
                 let cached = seen.lock().unwrap_or_else(PoisonError::into_inner).get(name).cloned();
-                if let Some((r, arm)) = cached
+                if let Some((r, stored)) = cached
                     && r == rev
                 {
-                    return Ok(Some((*arm).clone()));
+                    return Ok(Some((stored.arm.clone(), stored.summary.clone())));
                 }
                 let Some((rev, json)) = redis.get(name).await.map_err(|e| down(&e))? else { return Ok(None) };
-                let arm: ArmInput = serde_json::from_str(&json).map_err(|e| {
+                let stored: Stored = serde_json::from_str(&json).map_err(|e| {
                     ArmStoreError::Unavailable(format!("arm \"{name}\" in the store is unreadable: {e}"))
                 })?;
+                let out = (stored.arm.clone(), stored.summary.clone());
                 let mut seen = seen.lock().unwrap_or_else(PoisonError::into_inner);
-                seen.insert(name.to_owned(), (rev, Arc::new(arm.clone())));
-                Ok(Some(arm))
+                seen.insert(name.to_owned(), (rev, Arc::new(stored)));
+                Ok(Some(out))
             }
         }
     }
@@ -141,22 +183,22 @@ impl ArmStore {
         }
     }
 
-    /// Every registered arm, by name.
-    pub async fn all(&self) -> Result<Vec<(String, ArmInput)>, ArmStoreError> {
+    /// The summaries of every registered arm, by name (no arm is built).
+    pub async fn summaries(&self) -> Result<Vec<ArmSummary>, ArmStoreError> {
         match &self.backend {
             Backend::Memory(arms) => Ok(arms
                 .lock()
                 .unwrap_or_else(PoisonError::into_inner)
-                .iter()
-                .map(|(k, v)| (k.clone(), v.clone()))
+                .values()
+                .map(|r| r.stored.summary.clone())
                 .collect()),
             Backend::Redis { redis, .. } => {
                 let mut names = redis.names().await.map_err(|e| down(&e))?;
                 names.sort();
                 let mut out = Vec::with_capacity(names.len());
                 for name in names {
-                    if let Some(arm) = self.get(&name).await? {
-                        out.push((name, arm));
+                    if let Some((_, summary)) = self.view(&name).await? {
+                        out.push(summary);
                     }
                 }
                 Ok(out)

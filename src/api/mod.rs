@@ -3,6 +3,7 @@
 //! timeout, body limit, bearer token).
 
 pub mod arm_store;
+pub mod arm_summary;
 pub mod errors;
 pub mod http;
 pub mod http_metrics;

@@ -3,6 +3,7 @@
 
 pub mod bodies;
 pub mod certificate;
+pub mod clearance_bound;
 pub mod fast;
 pub mod model;
 pub mod polyline;

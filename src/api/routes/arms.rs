@@ -2,6 +2,8 @@
 //! registered at run time (`PUT`, `GET`, `DELETE /v1/arms/{name}`), so that a cell controller
 //! sends its robot once and names it afterwards.
 
+use std::sync::Arc;
+
 use axum::Json;
 use axum::extract::rejection::QueryRejection;
 use axum::extract::{FromRequest, Path, Query, Request, State};
@@ -13,10 +15,12 @@ use utoipa_axum::routes;
 
 use crate::api::AppState;
 use crate::api::arm_store::MAX_ARMS;
+pub use crate::api::arm_summary::ArmSummary;
 use crate::api::errors::api_error::ApiError;
 use crate::api::http::json::ApiJson;
 use crate::kinematics::robot::archive::{self, ArchiveFormat};
 use crate::kinematics::robot::builtin::{BUILTIN_ARMS, builtin};
+use crate::kinematics::robot::cache as robot_cache;
 use crate::kinematics::robot::package::PackageChoice;
 use crate::kinematics::{ArmInput, ArmSpec, KinematicsError, RobotModel};
 use crate::pipeline::PlanError;
@@ -33,25 +37,6 @@ pub async fn default_arm() -> Json<ArmSpec> {
 #[derive(ToSchema)]
 #[schema(value_type = String, format = Binary)]
 pub struct RobotArchive(pub Vec<u8>);
-
-/// What an arm is, in short.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct ArmSummary {
-    /// The name it is known by.
-    pub name: String,
-    /// `builtin` or `registered`.
-    pub source: String,
-    /// `dh` or `urdf`.
-    pub kind: String,
-    /// Joints of the planning chain.
-    pub dof: usize,
-    /// Their names, base first.
-    pub joint_names: Vec<String>,
-    /// Links that carry collision geometry.
-    pub collision_links: Vec<String>,
-    /// Link pairs checked for self-collision.
-    pub self_collision_pairs: usize,
-}
 
 /// An arm and its description.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
@@ -91,18 +76,15 @@ fn invalid(e: KinematicsError) -> ApiError {
 }
 
 async fn view(state: &AppState, name: &str) -> Result<ArmView, ApiError> {
-    let (arm, source) = match builtin(name) {
-        Some(dh) => (ArmInput::Dh(dh), "builtin"),
-        None => (
-            state.arms.get(name).await?.ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?,
-            "registered",
-        ),
-    };
-    let robot = match &arm {
-        ArmInput::Urdf(u) => crate::kinematics::robot::cache::build_cached(u).map_err(invalid)?,
-        other => std::sync::Arc::new(other.robot().map_err(invalid)?),
-    };
-    Ok(ArmView { summary: summary(name, source, &arm, &robot), arm })
+    if let Some(dh) = builtin(name) {
+        let arm = ArmInput::Dh(dh);
+        let robot = arm.robot().map_err(invalid)?;
+        return Ok(ArmView { summary: summary(name, "builtin", &arm, &robot), arm });
+    }
+    // A registered arm's summary was made at registration: no read builds the arm again.
+    let (arm, summary) =
+        state.arms.view(name).await?.ok_or_else(|| ApiError::not_found(format!("no arm called `{name}`")))?;
+    Ok(ArmView { summary, arm })
 }
 
 /// Lists the built-in and the registered arms.
@@ -114,9 +96,7 @@ pub async fn list(State(state): State<AppState>) -> Result<Json<ArmList>, ApiErr
     for name in BUILTIN_ARMS {
         arms.push(view(&state, name).await?.summary);
     }
-    for (name, _) in state.arms.all().await? {
-        arms.push(view(&state, &name).await?.summary);
-    }
+    arms.extend(state.arms.summaries().await?);
     Ok(Json(ArmList { arms, max_registered: MAX_ARMS }))
 }
 
@@ -137,7 +117,7 @@ pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) ->
 /// [`crate::kinematics::robot::archive`].
 #[utoipa::path(put, path = "/v1/arms/{name}", tag = "arms", security(("bearer" = [])),
     params(
-        ("name" = String, Path, description = "1 to 64 of A-Z a-z 0-9 _ - . (not a built-in name)", example = "cell-1"),
+        ("name" = String, Path, description = "1 to 64 of a-z 0-9 _ - (lower case, a letter or digit first; not a built-in name)", example = "cell-1"),
         ("urdf" = Option<String>, Query, description = "Archive only: path of the URDF in the archive (default: the only .urdf nearest the top)"),
         ("srdf" = Option<String>, Query, description = "Archive only: path of the SRDF (default: the only .srdf, if any; `none` for none)"),
         ("group" = Option<String>, Query, description = "Archive only: the SRDF group of the planning chain"),
@@ -170,7 +150,7 @@ pub async fn put(
     let arm = match archive_format(request.headers()) {
         Some(format) => {
             let bytes = crate::api::http::json::body_bytes(request, &state).await?;
-            state.on_pool(move || archive_arm(&bytes, format, &choice)).await?.map_err(invalid)?
+            state.off_runtime(move || archive_arm(&bytes, format, &choice)).await?.map_err(invalid)?
         }
         None => {
             if choice != PackageChoice::default() {
@@ -187,9 +167,17 @@ pub async fn put(
         return Err(ApiError::invalid("arm", format!("register a D-H arm or a URDF robot, not a name (\"{other}\")")));
     }
     let checked = arm.clone();
-    let robot = state.on_pool(move || checked.robot()).await?.map_err(invalid)?;
+    // Built once, here, off the async runtime and outside the worker pool (a bad arm is a 422
+    // even when the pool is full); a URDF arm's model stays pinned while it is registered.
+    let (robot, pin) = state
+        .off_runtime(move || match &checked {
+            ArmInput::Urdf(urdf) => robot_cache::pin(urdf).map(|pin| (Arc::clone(pin.model()), Some(pin))),
+            other => other.robot().map(|robot| (Arc::new(robot), None)),
+        })
+        .await?
+        .map_err(invalid)?;
     let summary = summary(&name, "registered", &arm, &robot);
-    let replaced = state.arms.put(&name, arm).await?;
+    let replaced = state.arms.put(&name, arm, summary.clone(), pin).await?;
     Ok((if replaced { StatusCode::OK } else { StatusCode::CREATED }, Json(summary)))
 }
 

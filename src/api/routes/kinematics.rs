@@ -13,12 +13,13 @@ use crate::api::errors::api_error::ApiError;
 use crate::api::http::json::ApiJson;
 use crate::kinematics::ik::numeric::NumericOptions;
 use crate::kinematics::robot::arm_input::planning_arm;
+use crate::kinematics::robot::cache as robot_cache;
 use crate::kinematics::robot::frame::Frame;
 use crate::kinematics::workspace::DEFAULT_WORKSPACE_SAMPLES;
 use crate::kinematics::{
     ArmInput, ArmSpec, IkMethod, IkResult, KinematicsError, WorkspaceReport, joint_frames, sweep_until, tool_pose,
 };
-use crate::limits::MAX_COORDINATE_MM;
+use crate::limits::{MAX_COORDINATE_MM, MAX_WORKSPACE_SAMPLES};
 use crate::math::{Iso3, Mat3, Real, UnitQuat, Vec3};
 use crate::pipeline::PlanError;
 
@@ -95,14 +96,12 @@ pub async fn fk(
     ApiJson(request): ApiJson<FkRequest>,
 ) -> Result<Json<FkResponse>, ApiError> {
     let arm = state.arms.resolve(request.arm).await?;
-    let joints = request.joints;
-    let answer = if matches!(arm, Some(ArmInput::Urdf(_))) {
-        // Building a URDF robot (meshes, hulls) is real work: it goes to the pool.
-        state.on_pool(move || fk_answer(arm.as_ref(), &joints)).await?
-    } else {
-        fk_answer(arm.as_ref(), &joints)
-    };
-    answer.map(Json)
+    if let Some(ArmInput::Urdf(urdf)) = &arm {
+        // Built (or taken from the cache) off the runtime, outside the pool: FK itself is cheap.
+        let urdf = urdf.clone();
+        state.off_runtime(move || robot_cache::build_cached(&urdf)).await?.map_err(invalid)?;
+    }
+    fk_answer(arm.as_ref(), &request.joints).map(Json)
 }
 
 /// The answer of `POST /v1/kinematics/fk` for an arm whose registered names are resolved
@@ -110,7 +109,7 @@ pub async fn fk(
 pub fn fk_answer(arm: Option<&ArmInput>, joints: &[Real]) -> Result<FkResponse, ApiError> {
     let arm = match arm {
         Some(ArmInput::Urdf(urdf)) => {
-            let robot = urdf.build().map_err(invalid)?;
+            let robot = robot_cache::build_cached(urdf).map_err(invalid)?;
             robot.validate_joints("joints", joints).map_err(invalid)?;
             let (frames, flange) = robot.chain.frames(joints);
             let frames = frames.iter().map(FramePose::from).collect();
@@ -224,6 +223,11 @@ pub async fn ik(
 ) -> Result<Json<IkResult>, ApiError> {
     let target = request.pose.isometry()?;
     let arm = state.arms.resolve(request.arm).await?;
+    if let Some(ArmInput::Urdf(urdf)) = &arm {
+        // A bad arm is refused before the pool; the numeric search then runs on the cached model.
+        let urdf = urdf.clone();
+        state.off_runtime(move || robot_cache::build_cached(&urdf)).await?.map_err(invalid)?;
+    }
     // The closed form takes microseconds (at most 512 variants): it answers at once instead of
     // queueing behind long plans; only URDF robots and the numeric search go to the pool.
     let closed_form = match &arm {
@@ -261,8 +265,7 @@ pub fn ik_answer(
 ) -> Result<IkResult, ApiError> {
     let seed = ask.seed.as_deref();
     let result = match arm {
-        Some(ArmInput::Urdf(urdf)) => urdf
-            .build()
+        Some(ArmInput::Urdf(urdf)) => robot_cache::build_cached(urdf)
             .and_then(|robot| crate::kinematics::ik::robot::solve_robot(&robot, target, seed, ask.method))
             .map_err(invalid)?,
         other => {
@@ -317,6 +320,13 @@ pub async fn workspace(
 ) -> Result<Json<WorkspaceReport>, ApiError> {
     let arm = workspace_arm(&request)?;
     let (samples, seed, point) = (request.samples.unwrap_or(DEFAULT_WORKSPACE_SAMPLES), request.seed, request.point);
+    // Checked before the pool, so a full pool never hides a bad request.
+    if !(1..=MAX_WORKSPACE_SAMPLES).contains(&samples) {
+        return Err(ApiError::invalid(
+            "samples",
+            format!("must be between 1 and {MAX_WORKSPACE_SAMPLES}, got {samples}"),
+        ));
+    }
     let report = state.on_pool_with(move |cancel| sweep_until(&arm, samples, seed, point, cancel)).await?;
     // `None` means the flag was raised: the deadline passed (or the client left) first.
     let deadline_ms = state.config.default_deadline_ms.min(state.config.max_deadline_ms);
