@@ -101,8 +101,8 @@ pub fn usage(error: &clap::Error) -> ExitCode {
         message = format!("{message} ({tip})");
     }
     if error.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-        message =
-            "a verb is needed: serve, healthcheck, fk, ik, workspace, plan, bench or mbm (see eyrie --help)".to_owned();
+        let usage = text.lines().find_map(|l| l.trim().strip_prefix("Usage: ")).unwrap_or("eyrie <COMMAND>");
+        message = format!("a verb is needed: {usage} (see --help)");
     }
     let field = match error.get(ContextKind::InvalidArg) {
         Some(ContextValue::String(arg)) => Some(field_of_flag(arg)),
