@@ -1,7 +1,9 @@
 //! The command-line verbs, one file each, and their arguments ([`args`]).
 
 pub mod args;
+pub mod arm;
 pub mod bench;
+pub mod error;
 pub mod fk;
 pub mod healthcheck;
 pub mod ik;
@@ -15,6 +17,17 @@ pub mod workspace;
 use std::process::ExitCode;
 
 pub use args::{Cli, Command};
+pub use error::CliError;
+
+/// Parses the command line and runs the verb; a usage error is the API's error object on
+/// stderr with exit status 2, like every other failure.
+pub fn main() -> ExitCode {
+    use clap::Parser;
+    match Cli::try_parse() {
+        Ok(cli) => run(cli),
+        Err(e) => error::usage(&e),
+    }
+}
 
 /// Runs the verb and returns the process exit code.
 pub fn run(cli: Cli) -> ExitCode {
