@@ -31,6 +31,7 @@ fn problem(k: usize) -> (CollisionModel, Vec<f64>, Vec<f64>) {
         meshes: Default::default(),
         max_acceleration: None,
         max_jerk: None,
+        convex_parts: None,
     };
     let req = PlanRequest {
         arm: Some(ArmInput::Urdf(arm)),

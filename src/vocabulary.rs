@@ -35,6 +35,22 @@ pub struct Endpoint {
     /// Preferred closed-form IK branch index (0-7, `4*shoulder + 2*wrist + elbow`) for a pose.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub branch: Option<u8>,
+    /// A named pose of a URDF arm's SRDF (`group_state`, e.g. `"ready"`), in place of `joints`;
+    /// a bare string `"start": "ready"` is the same.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub named: Option<String>,
+}
+
+/// Deserializes an optional endpoint given as an object or as the name of a named pose.
+pub fn endpoint_or_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Endpoint>, D::Error> {
+    use serde::de::Error;
+    match Option::<serde_json::Value>::deserialize(d)? {
+        None => Ok(None),
+        Some(serde_json::Value::String(name)) => Ok(Some(Endpoint { named: Some(name), ..Endpoint::default() })),
+        Some(value) => serde_path_to_error::deserialize(value)
+            .map(Some)
+            .map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner()))),
+    }
 }
 
 /// A non-fatal finding, such as why no trajectory could be made.

@@ -10,8 +10,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::kinematics::ArmInput;
 use crate::mbm::{
-    DEFAULT_PROBLEM_DEADLINE_MS, MbmError, MbmProblem, MbmProgress, MbmSettings, benchmark_robot_files, load_family,
-    run_problems, urdf_arm_from_files,
+    DEFAULT_PROBLEM_DEADLINE_MS, MbmError, MbmProblem, MbmProgress, MbmSettings, benchmark_robot_files, family_group,
+    is_family, load_family, run_problems, urdf_arm_from_files,
 };
 
 /// How `eyrie mbm` prints its report.
@@ -27,7 +27,8 @@ pub enum MbmFormat {
 /// Arguments of `eyrie mbm`.
 #[derive(Debug, clap::Args)]
 pub struct MbmArgs {
-    /// Family folders, each holding `sceneNNNN.yaml` + `requestNNNN.yaml` pairs.
+    /// Family folders, each holding `sceneNNNN.yaml` + `requestNNNN.yaml` pairs (other paths,
+    /// such as the robot's files that a shell glob also names, are passed over).
     #[arg(required = true, value_name = "DIR")]
     pub dirs: Vec<PathBuf>,
     /// The robot's URDF (default: the `*_spherized.urdf` of the first folder's parent).
@@ -36,9 +37,10 @@ pub struct MbmArgs {
     /// The robot's SRDF (default: the `*.srdf` of the first folder's parent).
     #[arg(long, value_name = "FILE")]
     pub srdf: Option<PathBuf>,
-    /// The SRDF planning group; each request's `group_name` must equal it.
-    #[arg(long, default_value = "manipulator")]
-    pub group: String,
+    /// The SRDF planning group; each request's `group_name` must equal it (default: the first
+    /// request's `group_name`, else `manipulator`).
+    #[arg(long)]
+    pub group: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = MbmFormat::Markdown)]
     pub format: MbmFormat,
@@ -53,16 +55,30 @@ pub struct MbmArgs {
     pub deadline_ms: u64,
 }
 
+/// The family folders among the arguments.
+fn family_dirs(args: &MbmArgs) -> Vec<&PathBuf> {
+    args.dirs.iter().filter(|d| is_family(d)).collect()
+}
+
+/// The planning group: `--group`, else the first family's `group_name`, else `manipulator`.
+pub fn group_of(args: &MbmArgs) -> String {
+    args.group
+        .clone()
+        .or_else(|| family_dirs(args).first().and_then(|d| family_group(d)))
+        .unwrap_or_else(|| "manipulator".to_owned())
+}
+
 /// The arm these arguments name: the given URDF/SRDF, or the benchmark folder's.
 pub fn arm_of(args: &MbmArgs) -> Result<ArmInput, MbmError> {
-    let folder = args.dirs[0].parent().map_or_else(|| PathBuf::from(".."), Path::to_path_buf);
+    let first = family_dirs(args).first().copied().unwrap_or(&args.dirs[0]).clone();
+    let folder = first.parent().map_or_else(|| PathBuf::from(".."), Path::to_path_buf);
     let (found_urdf, found_srdf) = benchmark_robot_files(&folder);
     let urdf = args.urdf.clone().or(found_urdf).ok_or_else(|| MbmError::Io {
         file: folder.display().to_string(),
         message: "holds no *_spherized.urdf (or single *.urdf); name one with --urdf".into(),
     })?;
     let srdf = args.srdf.clone().or(if args.urdf.is_none() { found_srdf } else { None });
-    Ok(ArmInput::Urdf(urdf_arm_from_files(&urdf, srdf.as_deref(), Some(&args.group))?))
+    Ok(ArmInput::Urdf(urdf_arm_from_files(&urdf, srdf.as_deref(), Some(&group_of(args)))?))
 }
 
 fn progress_bar(total: usize) -> ProgressBar {
@@ -87,9 +103,14 @@ pub fn run(args: &MbmArgs) -> ExitCode {
         Err(e) => return super::fail(&MbmError::Robot(e.to_string()).to_string()),
     };
     let joints = robot.joint_names();
+    let group = group_of(args);
+    let dirs = family_dirs(args);
+    if dirs.is_empty() {
+        return super::fail("no argument is a family folder (one holding requestNNNN.yaml files)");
+    }
     let mut problems: Vec<MbmProblem> = Vec::new();
-    for dir in &args.dirs {
-        match load_family(dir, &joints, Some(&args.group), args.limit) {
+    for dir in dirs {
+        match load_family(dir, &joints, Some(&group), args.limit) {
             Ok(mut family) => problems.append(&mut family),
             Err(e) => return super::fail(&e.to_string()),
         }

@@ -8,8 +8,12 @@ use super::tool_shapes::{self, ToolPart};
 use crate::geometry::Obstacle;
 use crate::math::{Iso3, Real, TAU, UnitQuat, Vec3};
 
-/// Most joints an arm may have.
-pub const MAX_JOINTS: usize = 12;
+/// Most joints an arm may have (D-H rows; a URDF chain's moving joints, mimic joints included).
+/// 24 holds every chain of the `example-robot-data` robots (the longest root-to-leaf chain
+/// has 18 moving joints) with room for a dual arm on a torso and a rail; the per-configuration
+/// frame buffers of FK, IK and collision checks are `MAX_JOINTS + 1` frames on the stack
+/// (2.4 KB), and the numerical IK's work grows linearly with it.
+pub const MAX_JOINTS: usize = 24;
 /// Longest joint name (characters).
 pub const MAX_JOINT_NAME: usize = 64;
 /// Largest length (mm) accepted anywhere in an arm description: ±10 m.

@@ -36,16 +36,25 @@ pub struct UrdfArm {
     /// only leaf reached through a movable joint).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_link: Option<String>,
-    /// STL files (binary or ASCII) by file name exactly as in the URDF, base64-encoded; at most
-    /// 64 files of 8 MiB each, 400,000 triangles in all. Each mesh is used as its convex hull.
+    /// Mesh files (STL binary or ASCII, COLLADA `.dae`, Wavefront `.obj`, by extension) by file
+    /// name exactly as in the URDF (or without its `package://`), base64-encoded; at most 64
+    /// files of 8 MiB each, 200,000 triangles per file and 400,000 in all. Each mesh is used as
+    /// its convex hull, or as `convex_parts` convex pieces.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub meshes: BTreeMap<String, String>,
-    /// Acceleration limit per chain joint (rad/s²); 10 rad/s² each when absent.
+    /// Acceleration limit per chain joint (rad/s², m/s² for prismatic joints); 10 rad/s² and
+    /// 1 m/s² when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_acceleration: Option<Vec<Real>>,
-    /// Jerk limit per chain joint (rad/s³), when known.
+    /// Jerk limit per chain joint (rad/s³, m/s³ for prismatic joints), when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_jerk: Option<Vec<Real>>,
+    /// Convex pieces per mesh, 1 to 16: 1 (the default) uses each mesh's convex hull; more
+    /// decomposes each mesh (VHACD, 32 voxels a side) into at most that many convex parts, for
+    /// links one hull covers too coarsely (an open gripper, a hollow link); 512 parts in all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 1, maximum = 16)]
+    pub convex_parts: Option<usize>,
 }
 
 impl UrdfArm {
@@ -76,6 +85,7 @@ impl UrdfArm {
             meshes,
             max_acceleration: self.max_acceleration.as_deref(),
             max_jerk: self.max_jerk.as_deref(),
+            convex_parts: self.convex_parts,
         })
     }
 }

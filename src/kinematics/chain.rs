@@ -1,31 +1,86 @@
-//! The general serial kinematic chain: per joint a fixed origin transform followed by a turn
-//! about a unit axis, `T_i = O_i · Rot(axis_i, q_i)`, then a fixed tip transform. URDF revolute
-//! joints are exactly this; a D-H row maps onto it (see [`KinematicChain::from_dh`]). FK, the
-//! Jacobian, numerical IK and the robot collision model of [`super::robot`] all use it.
+//! The general serial kinematic chain: per joint a fixed origin transform followed by its
+//! motion, `T_i = O_i · Rot(axis_i, v_i)` (revolute, `v` in rad) or `T_i = O_i · Trans(axis_i
+//! · 1000 v_i)` (prismatic, `v` in m, the frames in mm), then a fixed tip transform. Each joint
+//! reads one planned variable, `v_i = scale_i · q[var_i] + offset_i` (a URDF `<mimic>` joint
+//! follows its master this way; every other joint has scale 1 and offset 0). URDF revolute,
+//! continuous and prismatic joints are exactly this; a D-H row maps onto it (see
+//! [`KinematicChain::from_dh`]). FK, the Jacobian, numerical IK and the robot collision model
+//! of [`super::robot`] all use it.
 
 use super::arm::{ArmSpec, DhConvention};
 use super::fk::{Frame, dh_transform};
 use super::jacobian::JacobianColumn;
 use crate::math::{Mat3, Real, Vec3};
 
-/// One revolute joint of a chain.
+/// Millimetres of frame motion per metre of a prismatic joint's position.
+pub const MM_PER_M: Real = 1000.0;
+
+/// How a chain joint moves its child frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JointMotion {
+    /// A turn about the axis (position in rad).
+    #[default]
+    Revolute,
+    /// A slide along the axis (position in m).
+    Prismatic,
+}
+
+/// One moving joint of a chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainJoint {
     /// The joint's name (the URDF's, or `joint_i` for D-H).
     pub name: String,
     /// Fixed transform from the previous joint's moving frame to this joint's frame (mm).
     pub origin: Frame,
-    /// Unit rotation axis in this joint's frame.
+    /// Unit axis (of rotation or of sliding) in this joint's frame.
     pub axis: Vec3,
+    /// Revolute or prismatic.
+    pub motion: JointMotion,
+    /// Index of the planned variable this joint reads.
+    pub var: usize,
+    /// Multiplier on that variable (1 unless the joint mimics another).
+    pub scale: Real,
+    /// Offset added (rad or m; 0 unless the joint mimics another).
+    pub offset: Real,
 }
 
-/// A serial chain of revolute joints from the world frame to the flange (mm, rad).
+impl ChainJoint {
+    /// A joint reading variable `var` directly.
+    pub fn direct(name: String, origin: Frame, axis: Vec3, motion: JointMotion, var: usize) -> Self {
+        Self { name, origin, axis, motion, var, scale: 1.0, offset: 0.0 }
+    }
+
+    /// This joint's position (rad or m) for the planned variables `q`.
+    #[inline]
+    pub fn value(&self, q: &[Real]) -> Real {
+        self.scale * q[self.var] + self.offset
+    }
+
+    /// The moving frame after this joint, from the previous one `f`, at position `v`.
+    #[inline]
+    pub fn apply(&self, f: &Frame, v: Real) -> Frame {
+        let o = f.then(&self.origin);
+        match self.motion {
+            JointMotion::Revolute => Frame { rotation: o.rotation * axis_rotation(&self.axis, v), origin: o.origin },
+            JointMotion::Prismatic => {
+                Frame { rotation: o.rotation, origin: o.origin + o.rotation * (self.axis * (v * MM_PER_M)) }
+            }
+        }
+    }
+}
+
+/// A serial chain of revolute and prismatic joints from the world frame to the flange (mm;
+/// variables in rad or m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct KinematicChain {
-    /// The joints, base first.
+    /// The moving joints, base first (mimic joints included: one moving frame each).
     pub joints: Vec<ChainJoint>,
     /// Fixed transform from the last joint's moving frame to the flange (mm).
     pub tip: Frame,
+    /// The planned variables' names, in the order of `q` (the non-mimic joints).
+    pub variables: Vec<String>,
+    /// Per variable, prismatic (m) rather than revolute (rad).
+    pub prismatic: Vec<bool>,
 }
 
 /// Rotation of angle `q` (rad) about the unit axis `k` (Rodrigues), exact for the axes ±x, ±y, ±z.
@@ -52,6 +107,13 @@ pub fn axis_rotation(k: &Vec3, q: Real) -> Mat3 {
 }
 
 impl KinematicChain {
+    /// A chain where joint `i` reads variable `i` directly (no mimic joints).
+    pub fn direct(joints: Vec<ChainJoint>, tip: Frame) -> Self {
+        let variables = joints.iter().map(|j| j.name.clone()).collect();
+        let prismatic = joints.iter().map(|j| j.motion == JointMotion::Prismatic).collect();
+        Self { joints, tip, variables, prismatic }
+    }
+
     /// The D-H arm as a chain. Standard rows `Rz(θ+q) Tz(d) Tx(a) Rx(α)` become a turn about z
     /// followed by the row's fixed part, which is the next joint's origin (the last one is the
     /// tip); modified rows `Rx(α) Tx(a) Rz(θ) Tz(d) Rz(q)` put the fixed part before the turn.
@@ -60,85 +122,102 @@ impl KinematicChain {
         let names = arm.joint_names();
         let fixed: Vec<Frame> = arm.dh.iter().map(|row| dh_transform(row, arm.convention, 0.0)).collect();
         let z = Vec3::z();
+        let turn =
+            |i: usize, name: String, origin: Frame| ChainJoint::direct(name, origin, z, JointMotion::Revolute, i);
         let (joints, tip) = match arm.convention {
             DhConvention::Standard => {
                 let joints = names
                     .into_iter()
                     .enumerate()
-                    .map(|(i, name)| ChainJoint {
-                        name,
-                        origin: if i == 0 { Frame::identity() } else { fixed[i - 1] },
-                        axis: z,
-                    })
+                    .map(|(i, name)| turn(i, name, if i == 0 { Frame::identity() } else { fixed[i - 1] }))
                     .collect();
                 (joints, fixed.last().copied().unwrap_or_else(Frame::identity))
             }
             DhConvention::Modified => {
-                let joints =
-                    names.into_iter().zip(fixed).map(|(name, origin)| ChainJoint { name, origin, axis: z }).collect();
+                let joints = names.into_iter().zip(fixed).enumerate().map(|(i, (name, o))| turn(i, name, o)).collect();
                 (joints, Frame::identity())
             }
         };
-        Self { joints, tip }
+        Self::direct(joints, tip)
     }
 
-    /// Number of joints.
+    /// Number of planned variables (the degrees of freedom).
     pub fn dof(&self) -> usize {
-        self.joints.len()
+        self.variables.len()
     }
 
-    /// The joint names, base first.
+    /// Number of moving frames, the world frame included: one per chain joint, plus one.
+    pub fn frame_count(&self) -> usize {
+        self.joints.len() + 1
+    }
+
+    /// The planned variables' names, base first.
     pub fn joint_names(&self) -> Vec<String> {
-        self.joints.iter().map(|j| j.name.clone()).collect()
+        self.variables.clone()
     }
 
-    /// Writes the `n + 1` moving frames into `out` (the world frame first, then each joint's
-    /// frame after its turn, mm) and returns the flange frame. `out` must hold `n + 1` frames.
+    /// Writes the [`Self::frame_count`] moving frames into `out` (the world frame first, then
+    /// each joint's frame after its motion, mm) and returns the flange frame. `q` holds one
+    /// value per variable (rad or m); `out` must hold [`Self::frame_count`] frames.
     #[inline]
     pub fn frames_into(&self, q: &[Real], out: &mut [Frame]) -> Frame {
         let mut f = Frame::identity();
         out[0] = f;
-        for (i, (j, &qi)) in self.joints.iter().zip(q).enumerate() {
-            let o = f.then(&j.origin);
-            f = Frame { rotation: o.rotation * axis_rotation(&j.axis, qi), origin: o.origin };
+        for (i, j) in self.joints.iter().enumerate() {
+            f = j.apply(&f, j.value(q));
             out[i + 1] = f;
         }
         f.then(&self.tip)
     }
 
-    /// The moving frames as a vector (`n + 1`, world first), and the flange frame.
+    /// The moving frames as a vector ([`Self::frame_count`], world first), and the flange frame.
     pub fn frames(&self, q: &[Real]) -> (Vec<Frame>, Frame) {
-        let mut out = vec![Frame::identity(); self.dof() + 1];
+        let mut out = vec![Frame::identity(); self.frame_count()];
         let flange = self.frames_into(q, &mut out);
         (out, flange)
     }
 
-    /// The flange frame for joint angles `q` (rad), in mm.
+    /// The flange frame for the variables `q` (rad or m), in mm.
     pub fn flange(&self, q: &[Real]) -> Frame {
         let mut f = Frame::identity();
-        for (j, &qi) in self.joints.iter().zip(q) {
-            let o = f.then(&j.origin);
-            f = Frame { rotation: o.rotation * axis_rotation(&j.axis, qi), origin: o.origin };
+        for j in &self.joints {
+            f = j.apply(&f, j.value(q));
         }
         f.then(&self.tip)
     }
 
-    /// The geometric Jacobian at `q` (rad) for the world point `p` (mm): per joint
-    /// `v_i = a_i × (p − o_i)`, `ω_i = a_i`, with `a_i` the joint axis in the world frame.
-    pub fn jacobian_at(&self, frames: &[Frame], p: &Vec3) -> Vec<JacobianColumn> {
-        self.joints
-            .iter()
-            .enumerate()
-            .map(|(i, j)| {
-                let f = &frames[i + 1];
-                let a = f.rotation * j.axis;
-                let v = a.cross(&(p - f.origin));
-                [v.x, v.y, v.z, a.x, a.y, a.z]
-            })
-            .collect()
+    /// The geometric Jacobian, one column per variable, into `out` (length [`Self::dof`]) for
+    /// the moving `frames` and the world point `p` (mm). A revolute joint gives
+    /// `v = a × (p − o)` (mm/rad), `ω = a`; a prismatic one `v = 1000 a` (mm/m), `ω = 0`, with
+    /// `a` its axis in the world frame; a mimic joint adds its column times its multiplier.
+    #[inline]
+    pub fn columns_into(&self, frames: &[Frame], p: &Vec3, out: &mut [JacobianColumn]) {
+        out.iter_mut().for_each(|c| *c = [0.0; 6]);
+        for (i, j) in self.joints.iter().enumerate() {
+            let f = &frames[i + 1];
+            let a = f.rotation * j.axis;
+            let col = match j.motion {
+                JointMotion::Revolute => {
+                    let v = a.cross(&(p - f.origin));
+                    [v.x, v.y, v.z, a.x, a.y, a.z]
+                }
+                JointMotion::Prismatic => [a.x * MM_PER_M, a.y * MM_PER_M, a.z * MM_PER_M, 0.0, 0.0, 0.0],
+            };
+            let out = &mut out[j.var];
+            for k in 0..6 {
+                out[k] += j.scale * col[k];
+            }
+        }
     }
 
-    /// The geometric Jacobian of the flange origin at `q` (rad), one column per joint.
+    /// [`Self::columns_into`] as a vector.
+    pub fn jacobian_at(&self, frames: &[Frame], p: &Vec3) -> Vec<JacobianColumn> {
+        let mut out = vec![[0.0; 6]; self.dof()];
+        self.columns_into(frames, p, &mut out);
+        out
+    }
+
+    /// The geometric Jacobian of the flange origin at `q` (rad or m), one column per variable.
     pub fn jacobian(&self, q: &[Real]) -> Vec<JacobianColumn> {
         let (frames, flange) = self.frames(q);
         self.jacobian_at(&frames, &flange.origin)

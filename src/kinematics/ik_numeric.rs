@@ -98,6 +98,14 @@ impl IkChain {
         }
     }
 
+    /// Moving frames written by [`Self::frames_into`] (the world frame included).
+    fn frame_count(&self) -> usize {
+        match self {
+            Self::Dh(c) => c.dof() + 1,
+            Self::General(c) => c.frame_count(),
+        }
+    }
+
     #[inline]
     fn frames_into(&self, q: &[Real], out: &mut [Frame]) -> Frame {
         match self {
@@ -110,13 +118,7 @@ impl IkChain {
     fn columns(&self, frames: &[Frame], p: &crate::math::Vec3, out: &mut [JacobianColumn]) {
         match self {
             Self::Dh(c) => columns_into(c.convention(), frames, p, out),
-            Self::General(c) => {
-                for ((col, f), j) in out.iter_mut().zip(&frames[1..]).zip(&c.joints) {
-                    let a = f.rotation * j.axis;
-                    let v = a.cross(&(p - f.origin));
-                    *col = [v.x, v.y, v.z, a.x, a.y, a.z];
-                }
-            }
+            Self::General(c) => c.columns_into(frames, p, out),
         }
     }
 }
@@ -127,6 +129,7 @@ struct Attempt {
     error: Vector6<Real>,
     cost: Real,
     frames: [Frame; MAX_JOINTS + 1],
+    flange: Frame,
 }
 
 impl NumericIk {
@@ -142,10 +145,19 @@ impl NumericIk {
         }
     }
 
-    /// The solver for a general chain (1-12 joints) with its joint limits; the tool is the flange.
+    /// The solver for a general chain (revolute and prismatic joints) with its joint limits
+    /// (rad or m); the tool is the flange.
     pub fn for_chain(chain: &KinematicChain, limits: &[JointLimit]) -> Self {
+        // A prismatic joint lengthens the chain by at most its largest position.
+        let travel = |j: &crate::kinematics::ChainJoint| match j.motion {
+            crate::kinematics::JointMotion::Prismatic => {
+                let l = &limits[j.var];
+                (j.scale.abs() * l.min.abs().max(l.max.abs()) + j.offset.abs()) * crate::kinematics::chain::MM_PER_M
+            }
+            crate::kinematics::JointMotion::Revolute => 0.0,
+        };
         let flange_reach: Real =
-            chain.joints.iter().map(|j| j.origin.origin.norm()).sum::<Real>() + chain.tip.origin.norm();
+            chain.joints.iter().map(|j| j.origin.origin.norm() + travel(j)).sum::<Real>() + chain.tip.origin.norm();
         Self {
             chain: IkChain::General(chain.clone()),
             limits: limits.to_vec(),
@@ -225,8 +237,8 @@ impl NumericIk {
             if mu > 1e6 || (it % 16 == 15 && started.elapsed() >= options.timeout) {
                 return (cur.q, it, errors);
             }
-            let flange = &cur.frames[n];
-            self.chain.columns(&cur.frames[..=n], &flange.origin, &mut cols[..n]);
+            let frames = self.chain.frame_count();
+            self.chain.columns(&cur.frames[..frames], &cur.flange.origin, &mut cols[..n]);
             let mut next = cur.q;
             if !self.step(&cols[..n], &cur.error, cur.cost + mu, &mut next[..n]) {
                 mu *= 10.0;
@@ -265,11 +277,11 @@ impl NumericIk {
     fn evaluate(&self, q: &[Real; MAX_JOINTS], target: &Frame) -> Attempt {
         let n = self.chain.dof();
         let mut frames = [Frame::identity(); MAX_JOINTS + 1];
-        let flange = self.chain.frames_into(&q[..n], &mut frames);
+        let flange = self.chain.frames_into(&q[..n], &mut frames[..self.chain.frame_count()]);
         let (dp, dr) = pose_error(&flange, target);
         let dp = dp / self.length_scale;
         let error = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
-        Attempt { q: *q, cost: 0.5 * error.norm_squared(), error, frames }
+        Attempt { q: *q, cost: 0.5 * error.norm_squared(), error, frames, flange }
     }
 
     /// (position mm, rotation rad) from a scaled error.

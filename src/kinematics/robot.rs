@@ -63,6 +63,8 @@ pub struct RobotModel {
     pub links: Vec<RobotLink>,
     /// Link index pairs checked for self-collision.
     pub self_pairs: Vec<(usize, usize)>,
+    /// Named joint vectors (an SRDF's `group_state`s), usable as `start`/`goal` by name.
+    pub named_poses: Vec<(String, Vec<Real>)>,
 }
 
 /// A shape at its world pose for one configuration.
@@ -117,6 +119,11 @@ impl RobotModel {
     /// The joint names of the chain.
     pub fn joint_names(&self) -> Vec<String> {
         self.chain.joint_names()
+    }
+
+    /// The named pose `name` (an SRDF `group_state`), one value per chain variable.
+    pub fn named_pose(&self, name: &str) -> Option<&[Real]> {
+        self.named_poses.iter().find(|(n, _)| n == name).map(|(_, q)| q.as_slice())
     }
 
     /// Each link's world frame for joint angles `q` (rad), mm.

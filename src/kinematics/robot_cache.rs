@@ -84,6 +84,7 @@ mod tests {
             meshes: Default::default(),
             max_acceleration: None,
             max_jerk: None,
+            convex_parts: None,
         }
     }
 

@@ -109,6 +109,7 @@ impl RobotModel {
             max_jerk: None,
             links,
             self_pairs,
+            named_poses: Vec::new(),
         }
     }
 }

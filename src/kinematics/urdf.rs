@@ -73,12 +73,42 @@ pub enum JointKind {
     Continuous,
     /// Rigid.
     Fixed,
-    /// Sliding (not supported in a planning chain).
+    /// Sliding along the axis (position in m).
     Prismatic,
     /// Six degrees of freedom (not supported in a planning chain).
     Floating,
     /// Planar (not supported in a planning chain).
     Planar,
+}
+
+impl JointKind {
+    /// True for the joints that move in a chain: revolute, continuous, prismatic.
+    pub fn moves(self) -> bool {
+        matches!(self, Self::Revolute | Self::Continuous | Self::Prismatic)
+    }
+
+    /// The URDF `type` word.
+    pub fn word(self) -> &'static str {
+        match self {
+            Self::Revolute => "revolute",
+            Self::Continuous => "continuous",
+            Self::Fixed => "fixed",
+            Self::Prismatic => "prismatic",
+            Self::Floating => "floating",
+            Self::Planar => "planar",
+        }
+    }
+}
+
+/// `<mimic joint multiplier offset>`: this joint's position is `multiplier · q_master + offset`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mimic {
+    /// Index of the master joint (after following mimic chains: never itself a mimic joint).
+    pub master: usize,
+    /// Multiplier (unitless; default 1).
+    pub multiplier: Real,
+    /// Offset (rad or m; default 0).
+    pub offset: Real,
 }
 
 /// A `<joint>`: `T = origin · Rot(axis, q)` from the parent link frame to the child's.
@@ -94,12 +124,14 @@ pub struct UrdfJoint {
     pub child: usize,
     /// `<origin>` (mm).
     pub origin: Frame,
-    /// Unit `<axis>` (default x).
+    /// Unit `<axis>` (default x; ignored on fixed, floating and planar joints, as urdfdom does).
     pub axis: Vec3,
-    /// `<limit lower upper>` (rad), if given.
+    /// `<limit lower upper>` (rad, or m for prismatic), if given.
     pub position: Option<(Real, Real)>,
-    /// `<limit velocity>` (rad/s), if given and positive.
+    /// `<limit velocity>` (rad/s, or m/s for prismatic), if given and positive.
     pub velocity: Option<Real>,
+    /// `<mimic>`, resolved to a master that is not itself a mimic joint.
+    pub mimic: Option<Mimic>,
 }
 
 /// A parsed URDF: a tree of links joined by joints.
@@ -227,34 +259,81 @@ fn link_ref(node: Node<'_, '_>, tag: &str, joint: &str, links: &[UrdfLink]) -> R
         .ok_or_else(|| err(format!("joint \"{joint}\": {tag} link \"{name}\" does not exist")))
 }
 
-fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, KinematicsError> {
+/// A `<limit lower|upper>`: finite, as MoveIt needs to sample within it.
+fn bound(l: Node<'_, '_>, attr: &str, kind: JointKind, what: &str) -> Result<Real, KinematicsError> {
+    let text = l.attribute(attr).unwrap_or("");
+    match text.trim().parse::<Real>() {
+        // A huge finite revolute bound (`-1e16`) means "no bound"; the chain clips it to ±8π.
+        Ok(v) if v.is_finite() && kind == JointKind::Revolute => {
+            Ok(v.clamp(-8.0 * std::f64::consts::PI, 8.0 * std::f64::consts::PI))
+        }
+        Ok(v) if !v.is_finite() || v.abs() > 1e6 => Err(err(format!(
+            "{what} ({}): <limit {attr}=\"{text}\"> is not finite; MoveIt samples and times motions within a \
+             joint's bounds, so a {} joint needs finite limits{}",
+            kind.word(),
+            kind.word(),
+            if kind == JointKind::Revolute { " (an unbounded turn is a continuous joint)" } else { "" }
+        ))),
+        _ => number(l, attr, &format!("{what} <limit>")),
+    }
+}
+
+/// The `<mimic>` element as written: master name, multiplier, offset.
+type MimicText = Option<(String, Real, Real)>;
+
+fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<(UrdfJoint, MimicText), KinematicsError> {
     let name = node.attribute("name").ok_or_else(|| err("a <joint> has no name"))?.to_owned();
     let kind = kind(node.attribute("type").unwrap_or(""), &name)?;
     let what = format!("joint \"{name}\"");
-    let axis = match child(node, "axis").and_then(|a| a.attribute("xyz")) {
+    // urdfdom reads the axis of revolute, continuous and prismatic joints only (default x).
+    let axis = match child(node, "axis").and_then(|a| a.attribute("xyz")).filter(|_| kind.moves()) {
         Some(t) => {
-            let a = Vec3::from(triple(t, &format!("{what} axis"))?);
+            let a = Vec3::from(triple(t, &format!("{what} <axis xyz>"))?);
             if a.norm() < 1e-9 {
-                return Err(err(format!("{what}: axis must not be zero")));
+                return Err(err(format!(
+                    "{what} ({}): <axis xyz=\"{t}\"> is zero, so the joint has no direction of motion; \
+                     urdfdom reads it but KDL and MoveIt cannot move it: give a unit axis or make the joint fixed",
+                    kind.word()
+                )));
             }
             a.normalize()
         }
-        None => Vec3::x(),
+        _ => Vec3::x(),
     };
     let limit = child(node, "limit");
     let position = match (kind, limit) {
-        (JointKind::Revolute, Some(l)) if l.attribute("lower").is_some() || l.attribute("upper").is_some() => {
-            let lower = l.attribute("lower").map_or(Ok(0.0), |_| number(l, "lower", &what))?;
-            let upper = l.attribute("upper").map_or(Ok(0.0), |_| number(l, "upper", &what))?;
+        (JointKind::Revolute | JointKind::Prismatic, Some(l))
+            if l.attribute("lower").is_some() || l.attribute("upper").is_some() =>
+        {
+            let lower = l.attribute("lower").map_or(Ok(0.0), |_| bound(l, "lower", kind, &what))?;
+            let upper = l.attribute("upper").map_or(Ok(0.0), |_| bound(l, "upper", kind, &what))?;
             Some((lower, upper))
         }
         _ => None,
     };
+    if kind == JointKind::Prismatic && position.is_none() {
+        return Err(err(format!(
+            "{what} (prismatic): <limit lower upper> is missing; urdfdom requires a <limit> on prismatic joints \
+             (lower and upper default to 0, a joint that cannot move)"
+        )));
+    }
     let velocity = match limit.filter(|l| l.attribute("velocity").is_some()) {
-        Some(l) => Some(number(l, "velocity", &what)?).filter(|&v| v > 0.0),
+        Some(l) => Some(number(l, "velocity", &format!("{what} <limit>"))?).filter(|&v| v > 0.0),
         None => None,
     };
-    Ok(UrdfJoint {
+    let mimic = match child(node, "mimic") {
+        Some(m) => {
+            let master = m
+                .attribute("joint")
+                .ok_or_else(|| err(format!("{what}: <mimic> has no joint attribute (urdfdom refuses it too)")))?;
+            let multiplier =
+                m.attribute("multiplier").map_or(Ok(1.0), |_| number(m, "multiplier", &format!("{what} <mimic>")))?;
+            let offset = m.attribute("offset").map_or(Ok(0.0), |_| number(m, "offset", &format!("{what} <mimic>")))?;
+            Some((master.to_owned(), multiplier, offset))
+        }
+        None => None,
+    };
+    let joint = UrdfJoint {
         parent: link_ref(node, "parent", &name, links)?,
         child: link_ref(node, "child", &name, links)?,
         origin: origin(node, &what)?,
@@ -263,7 +342,63 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<UrdfJoint, Kine
         axis,
         position,
         velocity,
-    })
+        mimic: None,
+    };
+    if joint.parent == joint.child {
+        return Err(err(format!(
+            "{what}: parent and child are both link \"{}\", a loop; urdfdom refuses a link that is its own parent",
+            links[joint.child].name
+        )));
+    }
+    Ok((joint, mimic.filter(|_| kind.moves())))
+}
+
+/// Resolves every `<mimic>` to a master that is not itself a mimic joint, composing the
+/// multipliers and offsets along a mimic chain; a chain that returns to itself is refused.
+fn resolve_mimics(joints: &mut [UrdfJoint], texts: &[MimicText]) -> Result<(), KinematicsError> {
+    let index = |name: &str| joints.iter().position(|j| j.name == name);
+    let mut direct: Vec<Option<(usize, Real, Real)>> = Vec::with_capacity(texts.len());
+    for (j, t) in texts.iter().enumerate() {
+        direct.push(match t {
+            None => None,
+            Some((master, m, o)) => {
+                // MoveIt logs a mimic of an unknown joint and moves the joint on its own.
+                let Some(k) = index(master) else {
+                    direct.push(None);
+                    continue;
+                };
+                if !joints[k].kind.moves() {
+                    return Err(err(format!(
+                        "joint \"{}\": <mimic joint=\"{master}\"> follows a {} joint, which has no position",
+                        joints[j].name,
+                        joints[k].kind.word()
+                    )));
+                }
+                Some((k, *m, *o))
+            }
+        });
+    }
+    for j in 0..joints.len() {
+        let Some((mut master, mut multiplier, mut offset)) = direct[j] else { continue };
+        let mut seen = vec![j];
+        while let Some((k, m, o)) = direct[master] {
+            if seen.contains(&master) {
+                let names: Vec<&str> = seen.iter().chain([&master]).map(|&i| joints[i].name.as_str()).collect();
+                return Err(err(format!(
+                    "mimic loop: {} (each follows the next, so none has a position of its own; urdfdom \
+                     and MoveIt refuse it)",
+                    names.join(" -> ")
+                )));
+            }
+            seen.push(master);
+            // v_j = multiplier · v_master + offset, v_master = m · v_k + o.
+            offset += multiplier * o;
+            multiplier *= m;
+            master = k;
+        }
+        joints[j].mimic = Some(Mimic { master, multiplier, offset });
+    }
+    Ok(())
 }
 
 /// Parses a `<robot>` XML document (URDF or SRDF) of at most [`MAX_URDF_BYTES`]; `err` names
@@ -309,15 +444,18 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
     }
     let mut joints: Vec<UrdfJoint> = Vec::new();
     let mut parent_joint = vec![None; links.len()];
+    let mut mimics = Vec::new();
     for node in robot.children().filter(|n| n.has_tag_name("joint")) {
-        let j = parse_joint(node, &links)?;
+        let (j, mimic) = parse_joint(node, &links)?;
+        mimics.push(mimic);
         if joints.iter().any(|o| o.name == j.name) {
             return Err(err(format!("joint \"{}\" is defined twice", j.name)));
         }
         if let Some(other) = parent_joint[j.child] {
             let other: &UrdfJoint = &joints[other];
             return Err(err(format!(
-                "kinematic loop: link \"{}\" is the child of both \"{}\" and \"{}\"",
+                "kinematic loop: link \"{}\" is the child of both joint \"{}\" and joint \"{}\" (urdfdom \
+                 refuses a link with two parents: a URDF is a tree)",
                 links[j.child].name, other.name, j.name
             )));
         }
@@ -330,7 +468,12 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
     let roots: Vec<usize> = (0..links.len()).filter(|&i| parent_joint[i].is_none()).collect();
     let root = match roots.as_slice() {
         [r] => *r,
-        [] => return Err(err("kinematic loop: every link has a parent joint, so there is no root link")),
+        [] => {
+            return Err(err(
+                "kinematic loop: every link has a parent joint, so there is no root link (urdfdom refuses a \
+                 URDF without one root: a URDF is a tree)",
+            ));
+        }
         many => {
             let names: Vec<&str> = many.iter().map(|&i| links[i].name.as_str()).collect();
             return Err(err(format!("more than one root link (not joined to the tree): {}", names.join(", "))));
@@ -343,10 +486,14 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
             at = joints[j].parent;
             steps += 1;
             if steps > links.len() {
-                return Err(err(format!("kinematic loop through link \"{}\"", links[start].name)));
+                return Err(err(format!(
+                    "kinematic loop through link \"{}\" (urdfdom refuses a cycle: a URDF is a tree)",
+                    links[start].name
+                )));
             }
         }
     }
+    resolve_mimics(&mut joints, &mimics)?;
     let name = robot.attribute("name").unwrap_or("urdf").to_owned();
     Ok(Urdf { name, links, joints, root, parent_joint })
 }

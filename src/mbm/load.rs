@@ -128,6 +128,26 @@ fn number(name: &str, prefix: &str) -> Option<usize> {
     digits.parse().ok()
 }
 
+/// True when `dir` is a folder holding at least one `requestNNNN.yaml` (a family folder).
+pub fn is_family(dir: &Path) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries.filter_map(Result::ok).any(|e| number(&e.file_name().to_string_lossy(), "request").is_some())
+    })
+}
+
+/// The `group_name` of the first request of family folder `dir`, if it names one.
+pub fn family_group(dir: &Path) -> Option<String> {
+    let mut requests: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.file_name().is_some_and(|n| number(&n.to_string_lossy(), "request").is_some()))
+        .collect();
+    requests.sort();
+    let text = std::fs::read_to_string(requests.first()?).ok()?;
+    let request: MotionPlanRequest = parse(&requests[0], &text).ok()?;
+    request.group_name
+}
+
 /// Every problem of the family folder `dir`, by number: `sceneNNNN.yaml` with
 /// `requestNNNN.yaml` (a file without its partner is an error naming it). The family is the
 /// folder's name; `limit` keeps the first problems only.

@@ -15,7 +15,7 @@ mod table;
 mod validity;
 
 pub use error::MbmError;
-pub use load::{load_family, read_request, read_scene};
+pub use load::{family_group, is_family, load_family, read_request, read_scene};
 pub use problem::MbmProblem;
 pub use robot_files::{benchmark_robot_files, urdf_arm_from_files};
 pub use run::{MbmProgress, MbmSettings, run_problems};

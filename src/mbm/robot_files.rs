@@ -65,6 +65,7 @@ pub fn urdf_arm_from_files(urdf: &Path, srdf: Option<&Path>, group: Option<&str>
         meshes,
         max_acceleration: None,
         max_jerk: None,
+        convex_parts: None,
     })
 }
 

@@ -26,7 +26,11 @@
 //! `|p − o_j| ≤ R_{b,j} = Σ_{m=j+1}^{k-1} |t_m| + |c_b| + r_b`, in every configuration. Its
 //! speed from joint `j` is `|q̇_j| · dist(p, axis_j) ≤ |q̇_j| · R_{b,j}`, so along the straight
 //! motion it moves at most `Σ_j R_{b,j} |Δq_j|` (mm), the same bound as above; joints `j ≥ k`
-//! do not move it (`R_{b,j} = 0`). A ball's clearance is its centre's distance less its
+//! do not move it (`R_{b,j} = 0`). A prismatic joint `j` slides frames `j + 1 …` along its
+//! axis: every point after it moves by exactly the slide, `R_{b,j} = 1000` mm per m (no lever
+//! arm), and a slide between a revolute joint and a body lengthens the lever by at most its
+//! largest position, which `R_{b,j}` adds. A mimic joint moves with its master's variable,
+//! so its rate is added to the master's, times the multiplier. A ball's clearance is its centre's distance less its
 //! radius, which changes no faster than the centre moves, so for a ball `r_b` is left out (its
 //! centre is `c_b`). For a pair on frames `k_a ≤ k_b`, joints `j < k_a` move
 //! both bodies rigidly together, so only `k_a ≤ j < k_b` count. The flange point uses the
@@ -36,7 +40,8 @@ use parry3d_f64::math::Vector;
 
 use super::collision::{Clearances, CollisionModel};
 use super::robot_collision::RobotBodies;
-use crate::kinematics::{ArmSpec, DhConvention};
+use crate::kinematics::chain::MM_PER_M;
+use crate::kinematics::{ArmSpec, DhConvention, JointMotion};
 use crate::math::Real;
 
 /// Shortest interval, as a fraction of the edge, the bisection may reach.
@@ -135,29 +140,53 @@ impl MotionBound {
         }
     }
 
-    /// The general bound: per body then the flange, per joint (mm/rad).
+    /// The general bound: per body then the flange, per variable (mm/rad, or mm/m for a
+    /// prismatic joint). Computed per chain joint, then summed into each joint's variable
+    /// (times the mimic multiplier); a variable counts as moving from its last chain joint, so
+    /// the relative bound of a pair never leaves out a mimic joint between the two bodies.
     fn for_bodies(r: &RobotBodies) -> Self {
-        let n = r.dof();
-        let offsets: Vec<Real> = r.chain.joints.iter().map(|j| j.origin.origin.norm()).collect();
-        // From joint j's axis point (frame j + 1's origin) to frame k's origin, k > j.
-        let reach = |j: usize, k: usize| -> Real { offsets[j + 1..k].iter().sum() };
-        let mut per_segment: Vec<Vec<Real>> = r
+        let joints = &r.chain.joints;
+        let m = joints.len();
+        let offsets: Vec<Real> = joints.iter().map(|j| j.origin.origin.norm()).collect();
+        // From joint j's axis point (frame j + 1's origin) to frame k's origin, k > j: the fixed
+        // offsets and the longest slide of every prismatic joint in between.
+        let reach = |j: usize, k: usize| -> Real { (j + 1..k).map(|i| offsets[i] + r.travel[i]).sum() };
+        let rate = |j: usize, frame: usize, lever: Real| -> Real {
+            if frame <= j {
+                0.0
+            } else if joints[j].motion == JointMotion::Prismatic {
+                // A slide moves every point after it by exactly the slide: no lever arm.
+                MM_PER_M
+            } else {
+                reach(j, frame) + lever
+            }
+        };
+        let per_joint: Vec<Vec<Real>> = r
             .bodies
             .iter()
             .map(|b| {
                 // A ball's clearance moves with its centre; any other shape's with its farthest point.
                 let extent = if b.ball.is_some() { 0.0 } else { b.radius };
-                (0..n).map(|j| if b.frame > j { reach(j, b.frame) + b.center.norm() + extent } else { 0.0 }).collect()
+                (0..m).map(|j| rate(j, b.frame, b.center.norm() + extent)).collect()
+            })
+            .chain(std::iter::once((0..m).map(|j| rate(j, m, r.chain.tip.origin.norm())).collect()))
+            .collect();
+        let n = r.dof();
+        let per_segment = per_joint
+            .iter()
+            .map(|rates| {
+                let mut v = vec![0.0; n];
+                for (j, rate) in joints.iter().zip(rates) {
+                    v[j.var] += j.scale.abs() * rate;
+                }
+                v
             })
             .collect();
-        per_segment.push((0..n).map(|j| reach(j, n) + r.chain.tip.origin.norm()).collect());
-        Self {
-            per_segment,
-            first_moved: (1..=n).collect(),
-            general: true,
-            pair_levels: Vec::new(),
-            pair_rates: Vec::new(),
+        let mut first_moved = vec![0; n];
+        for (i, j) in joints.iter().enumerate() {
+            first_moved[j.var] = first_moved[j.var].max(i + 1);
         }
+        Self { per_segment, first_moved, general: true, pair_levels: Vec::new(), pair_rates: Vec::new() }
     }
 
     /// Bound on how far any point of polyline segment `segment` moves along the straight

@@ -64,6 +64,9 @@ pub struct RobotBodies {
     pub pair_insets: Vec<Real>,
     /// The checked pairs by link pair: contiguous ranges of [`Self::pairs`].
     pub pair_blocks: Vec<PairBlock>,
+    /// Per chain joint, the longest slide of a prismatic joint within its limits (mm; 0 for a
+    /// revolute joint): how much it may lengthen the chain.
+    pub travel: Vec<Real>,
 }
 
 /// A ball holding every body of one link, fixed in the link's moving frame.
@@ -171,7 +174,19 @@ impl RobotBodies {
         }
         let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
         let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
+        let travel = robot
+            .chain
+            .joints
+            .iter()
+            .map(|j| match (j.motion, robot.joint_limits.get(j.var)) {
+                (crate::kinematics::JointMotion::Prismatic, Some(l)) => {
+                    (j.scale.abs() * l.min.abs().max(l.max.abs()) + j.offset.abs()) * crate::kinematics::chain::MM_PER_M
+                }
+                _ => 0.0,
+            })
+            .collect();
         Self {
+            travel,
             chain: robot.chain.clone(),
             link_names: robot.links.iter().map(|l| l.name.clone()).collect(),
             bodies,
@@ -183,14 +198,19 @@ impl RobotBodies {
         }
     }
 
-    /// Number of chain joints.
+    /// Number of planned variables of the chain.
     pub fn dof(&self) -> usize {
         self.chain.dof()
     }
 
-    /// The moving frames for `q` (rad) into `frames`; returns the flange frame.
+    /// Number of moving frames (world included; one per chain joint, mimic joints included).
+    pub fn frame_count(&self) -> usize {
+        self.chain.frame_count()
+    }
+
+    /// The moving frames for `q` (rad or m) into `frames`; returns the flange frame.
     fn frames(&self, q: &[Real], frames: &mut [Frame; MAX_FRAMES]) -> Frame {
-        self.chain.frames_into(q, &mut frames[..=self.dof()])
+        self.chain.frames_into(q, &mut frames[..self.frame_count()])
     }
 
     /// Key points for `q` (rad): the moving frames' origins, then the flange (last).
@@ -198,7 +218,7 @@ impl RobotBodies {
         let mut frames = [Frame::identity(); MAX_FRAMES];
         let flange = self.frames(q, &mut frames);
         pts.clear();
-        pts.extend(frames[..=self.dof()].iter().map(|f| to_vector(&f.origin)));
+        pts.extend(frames[..self.frame_count()].iter().map(|f| to_vector(&f.origin)));
         pts.push(to_vector(&flange.origin));
     }
 
@@ -287,7 +307,7 @@ impl RobotBodies {
         let mut frames = [Frame::identity(); MAX_FRAMES];
         let flange = self.frames(q, &mut frames);
         pts.clear();
-        pts.extend(frames[..=self.dof()].iter().map(|f| to_vector(&f.origin)));
+        pts.extend(frames[..self.frame_count()].iter().map(|f| to_vector(&f.origin)));
         pts.push(to_vector(&flange.origin));
         let mut placed = Vec::with_capacity(self.bodies.len());
         self.place(&frames, &mut placed);

@@ -87,7 +87,7 @@ impl RobotBodies {
 
     /// Frames for `q` (rad); ball centres (world) and radii into `balls`; the flange frame.
     fn balls_into(&self, q: &[Real], frames: &mut [Frame], balls: &mut Vec<[Real; 4]>) -> Frame {
-        let flange = self.chain.frames_into(q, &mut frames[..=self.dof()]);
+        let flange = self.chain.frames_into(q, &mut frames[..self.frame_count()]);
         balls.clear();
         for b in &self.bodies {
             let f = &frames[b.frame];
@@ -145,7 +145,7 @@ impl RobotBodies {
             let flange = self.place_balls(q, &mut frames, placed);
             let balls = &placed.balls;
             pts.clear();
-            pts.extend(frames[..=self.dof()].iter().map(|f| Vector::new(f.origin.x, f.origin.y, f.origin.z)));
+            pts.extend(frames[..self.frame_count()].iter().map(|f| Vector::new(f.origin.x, f.origin.y, f.origin.z)));
             pts.push(Vector::new(flange.origin.x, flange.origin.y, flange.origin.z));
             body_out.clear();
             body_out.resize(balls.len(), Real::INFINITY);

@@ -45,10 +45,18 @@ pub struct PlanRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenario: Option<String>,
     /// Start (overrides the scenario's).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::vocabulary::endpoint_or_name"
+    )]
     pub start: Option<Endpoint>,
     /// Goal (overrides the scenario's).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::vocabulary::endpoint_or_name"
+    )]
     pub goal: Option<Endpoint>,
     /// Obstacles (override the scenario's): spheres `{center, radius}` or any `shape`; at most
     /// 1,000 with `planning_scene`'s, and 100,000 mesh triangles in all.

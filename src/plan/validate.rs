@@ -109,6 +109,12 @@ fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec, robot: Option<&PlanR
     {
         return Err(PlanError::invalid(format!("{field}.branch"), format!("must be 0 to 7, got {b}")));
     }
+    if let Some(name) = &e.named {
+        return Err(PlanError::invalid(
+            format!("{field}.named"),
+            format!("named pose \"{name}\" is for `start` and `goal` of a URDF arm with an SRDF"),
+        ));
+    }
     match (&e.position, &e.joints) {
         (Some(_), Some(_)) => Err(PlanError::invalid(field, "give either `position` or `joints`, not both")),
         (Some(p), None) => {
@@ -147,6 +153,30 @@ pub fn sphere_containing(p: &[Real; 3], obstacles: &[Sphere], clearance: Real) -
         let d = (0..3).map(|k| (p[k] - s.center[k]).powi(2)).sum::<Real>().sqrt() - s.radius;
         (d < clearance).then_some((i, d))
     })
+}
+
+/// Replaces a named pose by its joint vector (the SRDF `group_state` of the URDF arm).
+fn resolve_named(field: &str, e: Endpoint, robot: Option<&PlanRobot>) -> Result<Endpoint, PlanError> {
+    let Some(name) = &e.named else { return Ok(e) };
+    if e.joints.is_some() || e.position.is_some() {
+        return Err(PlanError::invalid(field, "give one of `named`, `position` or `joints`"));
+    }
+    let model = robot.map(PlanRobot::model);
+    match model.and_then(|m| m.named_pose(name)) {
+        Some(q) => Ok(Endpoint { joints: Some(q.to_vec()), named: None, ..e }),
+        None => {
+            let known: Vec<&str> =
+                model.map(|m| m.named_poses.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+            Err(PlanError::invalid(
+                format!("{field}.named"),
+                format!(
+                    "no named pose \"{name}\": named poses are the SRDF group_states of a URDF arm's group (this arm \
+                     has: {})",
+                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                ),
+            ))
+        }
+    }
 }
 
 /// Validates `request` and resolves its scenario, arm and endpoints.
@@ -203,6 +233,8 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     {
         return Err(PlanError::invalid("max_tool_speed", format!("must be in (0, {MAX_TOOL_SPEED}] mm/s, got {v}")));
     }
+    let start = resolve_named("start", start, robot.as_ref())?;
+    let goal = resolve_named("goal", goal, robot.as_ref())?;
     super::size::check_limits(request, &arm)?;
     let start_point = check_endpoint("start", &start, &arm, robot.as_ref())?;
     let goal_field = match &request.segments {

@@ -21,6 +21,7 @@ pub fn spheres_arm() -> eyrie::kinematics::UrdfArm {
         meshes: Default::default(),
         max_acceleration: None,
         max_jerk: None,
+        convex_parts: None,
     }
 }
 
@@ -50,7 +51,12 @@ fn iso(v: &Value) -> Isometry3<f64> {
 
 /// The primitives of a scene file (MoveIt: primitive poses relative to the object's pose).
 pub fn scene(path: &str) -> Vec<Primitive> {
-    let doc = yaml(&read(path));
+    scene_of(&read(path))
+}
+
+/// The primitives of a scene file's text.
+pub fn scene_of(text: &str) -> Vec<Primitive> {
+    let doc = yaml(text);
     let mut out = Vec::new();
     for object in doc["world"]["collision_objects"].as_array().unwrap() {
         let base = if object["pose"].is_object() { iso(&object["pose"]) } else { Isometry3::identity() };
@@ -118,7 +124,19 @@ pub fn margin(
     q: &[f64],
     self_collision: bool,
 ) -> f64 {
-    let values: Vec<(&str, f64)> = JOINTS.iter().copied().zip(q.iter().copied()).collect();
+    margin_of(check, disabled, scene, &JOINTS, q, self_collision)
+}
+
+/// [`margin`] for any robot: `q` gives the values of `joints` (rad, or m for prismatic ones).
+pub fn margin_of(
+    check: &UrdfCheck,
+    disabled: &[(usize, usize)],
+    scene: &[Primitive],
+    joints: &[&str],
+    q: &[f64],
+    self_collision: bool,
+) -> f64 {
+    let values: Vec<(&str, f64)> = joints.iter().copied().zip(q.iter().copied()).collect();
     let poses = check.poses(&values);
     let world: Vec<Vec<(Point3<f64>, f64)>> = check
         .spheres

@@ -193,17 +193,23 @@ impl UrdfCheck {
         self.links.iter().position(|l| l == name).unwrap()
     }
 
-    /// Every link's world pose: the product of `origin · Rot(axis, q)` from the root down.
+    /// Every link's world pose: the product of `origin · Rot(axis, q)` (or `origin ·
+    /// Trans(1000 q axis)` for a prismatic joint, q in m) from the root down.
     pub fn poses(&self, values: &[(&str, f64)]) -> Vec<Isometry3<f64>> {
         let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; self.links.len()];
         let root = (0..self.links.len()).find(|&l| !self.joints.iter().any(|j| j.3 == l)).unwrap();
         pose[root] = Some(Isometry3::identity());
         for _ in 0..self.links.len() {
-            for (name, _, parent, child, origin, axis) in &self.joints {
+            for (name, kind, parent, child, origin, axis) in &self.joints {
                 if let (Some(p), None) = (pose[*parent], pose[*child]) {
                     let q = values.iter().find(|(n, _)| n == name).map_or(0.0, |v| v.1);
-                    let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), q);
-                    pose[*child] = Some(p * origin * Isometry3::from_parts(Translation3::identity(), turn));
+                    let motion = if kind == "prismatic" {
+                        Isometry3::from_parts(Translation3::from(axis * (1000.0 * q)), UnitQuaternion::identity())
+                    } else {
+                        let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), q);
+                        Isometry3::from_parts(Translation3::identity(), turn)
+                    };
+                    pose[*child] = Some(p * origin * motion);
                 }
             }
         }
