@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use eyrie::kinematics::{ArmInput, RobotModel};
 use eyrie::mbm::{MbmProblem, MbmSettings, load_family, run_problems, urdf_arm_from_files};
 use eyrie::plan::{PlanError, PlanResult};
-use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, read, request, scene};
+use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, margin_of, read, request, scene, scene_of};
 use robot_support::{MBM, UrdfCheck};
 use serde_json::Value;
 
@@ -185,4 +185,134 @@ fn the_public_families_are_solved_collision_free_and_deterministically() {
             |j: &Option<Vec<Vec<f64>>>| j.as_ref().map(|j| j.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>());
         assert_eq!(bits(a), bits(b));
     }
+}
+
+/// The shared MotionBenchMaker folders beside the repository (`../shared/benchmarks/`), or
+/// `None` with a message (a failure under `CI=true`).
+fn shared(robot: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks").join(robot);
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true but {} is absent", dir.display());
+    eprintln!("skipped: {} is absent", dir.display());
+    None
+}
+
+/// A shared robot's families run and checked: every valid problem's trajectory is free under
+/// the independent sphere checker (from `spheres`, densely), and validity agrees with it.
+/// Returns the overall row and the results.
+fn run_shared(
+    dir: &Path,
+    urdf: &str,
+    spheres: Option<&str>,
+    srdf: &str,
+    group: &str,
+    families: &[&str],
+) -> (eyrie::mbm::MbmSummary, Vec<(MbmProblem, Result<PlanResult, PlanError>)>, RobotModel) {
+    let arm = ArmInput::Urdf(urdf_arm_from_files(&dir.join(urdf), Some(&dir.join(srdf)), Some(group)).unwrap());
+    let robot = arm.robot().unwrap();
+    let names = robot.joint_names();
+    let all: Vec<MbmProblem> =
+        families.iter().flat_map(|f| load_family(&dir.join(f), &names, Some(group), None).unwrap()).collect();
+    let settings = MbmSettings { seed: 0, problem_deadline_ms: 10_000, deadline_ms: None };
+    let mut results = Vec::new();
+    let report = run_problems(&arm, &robot, &all, &settings, None, &|_| {}, &mut |p, r| {
+        results.push((p.clone(), r.clone()));
+    })
+    .unwrap();
+    eprintln!("{urdf}:\n{}", report.to_markdown());
+    for r in report.rows.iter().filter(|r| r.valid && !r.solved) {
+        eprintln!("{urdf}: {} {} not solved: {:?}", r.family, r.index, r.error);
+    }
+    if let Some(spheres) = spheres {
+        let check = UrdfCheck::new(&std::fs::read_to_string(dir.join(spheres)).unwrap());
+        let disabled = disabled_pairs(&check, &std::fs::read_to_string(dir.join(srdf)).unwrap());
+        let joints: Vec<&str> = names.iter().map(String::as_str).collect();
+        let free = |objects: &[Primitive], q: &[f64]| margin_of(&check, &disabled, objects, &joints, q, true) >= 0.0;
+        let objects_of = |p: &MbmProblem| {
+            let file = dir.join(p.family_name()).join(format!("scene{:04}.yaml", p.index.unwrap()));
+            scene_of(&std::fs::read_to_string(file).unwrap())
+        };
+        for (p, row) in all.iter().zip(&report.rows) {
+            let objects = objects_of(p);
+            let want = free(&objects, &p.start) && free(&objects, &p.goal);
+            assert_eq!(row.valid, want, "{urdf} {} {}: {:?}", row.family, row.index, row.error);
+        }
+        for (p, outcome) in &results {
+            let Ok(result) = outcome else { continue };
+            let what = format!("{urdf} {} {}", p.family_name(), p.index.unwrap());
+            let points = &result.trajectory.as_ref().expect("a trajectory").points;
+            let objects = objects_of(p);
+            for (k, w) in points.windows(2).enumerate() {
+                let (a, b) = (&w[0].positions, &w[1].positions);
+                let steps = ((a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max) / DENSE_STEP_RAD).ceil()
+                    as usize)
+                    .max(1);
+                for s in 0..=steps {
+                    let t = s as f64 / steps as f64;
+                    let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+                    assert!(free(&objects, &q), "{what}: in collision between samples {k} and {} (t = {t})", k + 1);
+                }
+            }
+        }
+    }
+    (report.table.last().unwrap().clone(), results, robot)
+}
+
+#[test]
+fn the_mbm_panda_is_solved_collision_free_from_its_spheres_and_its_meshes() {
+    let Some(dir) = shared("mbm-panda") else { return };
+    let families = ["table_pick_panda", "bookshelf_small_panda"];
+    let (overall, _, robot) =
+        run_shared(&dir, "panda_spherized.urdf", Some("panda_spherized.urdf"), "panda.srdf", "panda_arm", &families);
+    assert_eq!(robot.dof(), 7);
+    assert!(overall.valid >= 300, "{} valid", overall.valid);
+    assert!(overall.solved as f64 >= 0.99 * overall.valid as f64, "{} of {} solved", overall.solved, overall.valid);
+    eprintln!(
+        "panda spheres: {} of {} valid solved, median {:?} ms, mean path length {:?} rad (VAMP: 5.18)",
+        overall.solved, overall.valid, overall.median_ms, overall.mean_path_length
+    );
+    let (meshes, _, _) = run_shared(&dir, "panda.urdf", None, "panda.srdf", "panda_arm", &families);
+    eprintln!(
+        "panda meshes (hulls): {} of {} valid solved ({:.1} %), median {:?} ms",
+        meshes.solved,
+        meshes.valid,
+        100.0 * meshes.solved as f64 / meshes.valid.max(1) as f64,
+        meshes.median_ms
+    );
+    assert!(meshes.solved as f64 >= 0.95 * meshes.valid as f64, "{} of {} solved", meshes.solved, meshes.valid);
+}
+
+#[test]
+fn the_mbm_fetch_plans_its_prismatic_torso_within_its_speed_and_limits() {
+    let Some(dir) = shared("mbm-fetch") else { return };
+    let (overall, results, robot) = run_shared(
+        &dir,
+        "fetch_spherized.urdf",
+        Some("fetch_spherized.urdf"),
+        "fetch.srdf",
+        "arm_with_torso",
+        &["table_pick_fetch"],
+    );
+    assert_eq!(robot.joint_names()[0], "torso_lift_joint");
+    assert_eq!(robot.chain.prismatic[0], true);
+    assert!(overall.valid >= 50, "{} valid", overall.valid);
+    assert!(overall.solved as f64 >= 0.99 * overall.valid as f64, "{} of {} solved", overall.solved, overall.valid);
+    // The URDF's torso: 0 to 0.38615 m at 0.1 m/s.
+    let (lo, hi, vmax) = (0.0, 0.38615, 0.1);
+    let mut moved = 0.0_f64;
+    for (p, outcome) in &results {
+        let Ok(result) = outcome else { continue };
+        for pt in &result.trajectory.as_ref().expect("a trajectory").points {
+            let (x, v) = (pt.positions[0], pt.velocities[0]);
+            assert!((lo - 1e-9..=hi + 1e-9).contains(&x), "{} {}: torso at {x} m", p.family_name(), p.index.unwrap());
+            assert!(v.abs() <= vmax * (1.0 + 1e-6), "{} {}: torso at {v} m/s", p.family_name(), p.index.unwrap());
+        }
+        moved = moved.max((p.goal[0] - p.start[0]).abs());
+    }
+    eprintln!(
+        "fetch arm_with_torso: {} of {} valid solved, median {:?} ms, largest torso move {moved:.3} m",
+        overall.solved, overall.valid, overall.median_ms
+    );
 }

@@ -69,6 +69,32 @@ fn invalid_reason(robot: &RobotModel, problem: &MbmProblem) -> Option<String> {
     None
 }
 
+/// How far (rad or m) a start or goal value may lie beyond a joint limit and be moved onto it:
+/// the benchmark files round limits (3.14159 for π) and MoveIt moves a start up to 0.05 rad
+/// into its bounds (`FixStartStateBounds`).
+pub const LIMIT_ROUNDING: Real = 1e-4;
+
+/// `problem` with every start and goal value within [`LIMIT_ROUNDING`] beyond a limit moved
+/// onto it.
+fn onto_limits(robot: &RobotModel, problem: &MbmProblem) -> MbmProblem {
+    let fit = |q: &[Real]| -> Vec<Real> {
+        q.iter()
+            .zip(&robot.joint_limits)
+            .map(|(&v, l)| {
+                if v > l.max && v <= l.max + LIMIT_ROUNDING {
+                    l.max
+                } else if v < l.min && v >= l.min - LIMIT_ROUNDING {
+                    l.min
+                } else {
+                    v
+                }
+            })
+            .chain(q.iter().skip(robot.joint_limits.len()).copied())
+            .collect()
+    };
+    MbmProblem { start: fit(&problem.start), goal: fit(&problem.goal), ..problem.clone() }
+}
+
 /// Plans every valid problem with `arm` (whose model is `robot`) and returns the table and the
 /// rows. `progress` hears of every problem done; `on_plan` sees every plan's outcome (the
 /// trajectory, for checks). A raised `cancel` flag ends the run with `PlanError::Cancelled`,
@@ -91,6 +117,7 @@ pub fn run_problems(
         let family = problem.family_name().to_owned();
         let index = problem.index.unwrap_or_else(|| rows.iter().filter(|r| r.family == family).count() + 1);
         let mut row = MbmRow { family, index, valid: false, solved: false, ms: None, path_length: None, error: None };
+        let problem = &onto_limits(robot, problem);
         if let Some(reason) = invalid_reason(robot, problem) {
             row.error = Some(reason);
         } else {

@@ -155,7 +155,10 @@ pub fn margin_of(
     if !self_collision {
         return min;
     }
-    for (a, b) in check.checked_pairs(disabled) {
+    // Joints that are not planned do not move: their links are one rigid body.
+    let rigid: Vec<usize> =
+        (0..check.joints.len()).filter(|&j| !joints.contains(&check.joints[j].0.as_str())).collect();
+    for (a, b) in check.checked_pairs_rigid(disabled, &rigid) {
         for (ca, ra) in &world[a] {
             for (cb, rb) in &world[b] {
                 min = min.min((ca - cb).norm() - ra - rb);

@@ -158,20 +158,26 @@ impl UrdfCheck {
     /// The link pairs a self-collision check looks at: every pair except the SRDF's `disabled`
     /// ones, links of one rigid body (joined by fixed joints) and bodies joined by one joint.
     pub fn checked_pairs(&self, disabled: &[(usize, usize)]) -> Vec<(usize, usize)> {
+        let fixed: Vec<usize> = (0..self.joints.len()).filter(|&j| self.joints[j].1 == "fixed").collect();
+        self.checked_pairs_rigid(disabled, &fixed)
+    }
+
+    /// [`Self::checked_pairs`] where the joints `rigid` (indices) do not move.
+    pub fn checked_pairs_rigid(&self, disabled: &[(usize, usize)], rigid: &[usize]) -> Vec<(usize, usize)> {
         let n = self.links.len();
-        // Rigid bodies: links joined by fixed joints share a label.
+        // Rigid bodies: links joined by joints that do not move share a label.
         let mut body: Vec<usize> = (0..n).collect();
         for _ in 0..n {
-            for j in self.joints.iter().filter(|j| j.1 == "fixed") {
+            for j in rigid.iter().map(|&j| &self.joints[j]) {
                 let m = body[j.2].min(body[j.3]);
                 body[j.2] = m;
                 body[j.3] = m;
             }
         }
         let adjacent = |a: usize, b: usize| {
-            self.joints
-                .iter()
-                .any(|j| j.1 != "fixed" && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a)))
+            self.joints.iter().enumerate().any(|(k, j)| {
+                !rigid.contains(&k) && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a))
+            })
         };
         let mut pairs = Vec::new();
         for a in 0..n {
@@ -203,7 +209,10 @@ impl UrdfCheck {
             for (name, kind, parent, child, origin, axis) in &self.joints {
                 if let (Some(p), None) = (pose[*parent], pose[*child]) {
                     let q = values.iter().find(|(n, _)| n == name).map_or(0.0, |v| v.1);
-                    let motion = if kind == "prismatic" {
+                    // A fixed joint does not move (its axis may be zero: urdfdom ignores it).
+                    let motion = if kind == "fixed" || q == 0.0 {
+                        Isometry3::identity()
+                    } else if kind == "prismatic" {
                         Isometry3::from_parts(Translation3::from(axis * (1000.0 * q)), UnitQuaternion::identity())
                     } else {
                         let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), q);
