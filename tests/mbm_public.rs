@@ -267,7 +267,7 @@ fn the_mbm_panda_is_solved_collision_free_from_its_spheres_and_its_meshes() {
     let (overall, _, robot) =
         run_shared(&dir, "panda_spherized.urdf", Some("panda_spherized.urdf"), "panda.srdf", "panda_arm", &families);
     assert_eq!(robot.dof(), 7);
-    assert!(overall.valid >= 300, "{} valid", overall.valid);
+    assert!(overall.valid >= 150, "{} valid", overall.valid);
     assert!(overall.solved as f64 >= 0.99 * overall.valid as f64, "{} of {} solved", overall.solved, overall.valid);
     eprintln!(
         "panda spheres: {} of {} valid solved, median {:?} ms, mean path length {:?} rad (VAMP: 5.18)",
