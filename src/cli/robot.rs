@@ -92,6 +92,7 @@ fn check(args: &CheckArgs) -> ExitCode {
         srdf: args.srdf.clone(),
         group: args.group.clone(),
         tip_link: args.tip_link.clone(),
+        convex_parts: None,
     };
     let report = match files.urdf_arm(&choice, &args.path.display().to_string()) {
         Ok(arm) => robot_check::check(&arm),

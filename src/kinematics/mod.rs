@@ -18,7 +18,7 @@ pub use reach::{ReachKind, ReachModel, ReachVerdict, reach_check};
 pub use robot::arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use robot::arm_input::{ArmInput, UrdfArm};
 pub use robot::builtin::builtin;
-pub use robot::chain::{ChainJoint, KinematicChain};
+pub use robot::chain::{ChainJoint, JointMotion, KinematicChain};
 pub use robot::fk::{flange_pose, joint_frames, link_polyline, tool_pose};
 pub use robot::frame::Frame;
 pub use robot::model::{PlacedShape, RobotLink, RobotModel, SelfContact};

@@ -85,6 +85,12 @@ fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec, robot: Option<&PlanR
     {
         return Err(PlanError::invalid(format!("{field}.branch"), format!("must be 0 to 7, got {b}")));
     }
+    if let Some(name) = &e.named {
+        return Err(PlanError::invalid(
+            format!("{field}.named"),
+            format!("named pose \"{name}\" is for `start` and `goal` of a URDF arm with an SRDF"),
+        ));
+    }
     match (&e.position, &e.joints) {
         (Some(_), Some(_)) => Err(PlanError::invalid(field, "give either `position` or `joints`, not both")),
         (Some(p), None) => {
@@ -125,6 +131,30 @@ fn tool_link(arm: &ArmSpec, robot: Option<&PlanRobot>) -> Option<(usize, String)
             m.links.iter().enumerate().rev().find(|(_, l)| l.frame == m.dof()).map(|(k, l)| (k, l.name.clone()))
         }
         None => Some((2 * arm.dof(), "tool".to_owned())),
+    }
+}
+
+/// Replaces a named pose by its joint vector (the SRDF `group_state` of the URDF arm).
+fn resolve_named(field: &str, e: Endpoint, robot: Option<&PlanRobot>) -> Result<Endpoint, PlanError> {
+    let Some(name) = &e.named else { return Ok(e) };
+    if e.joints.is_some() || e.position.is_some() {
+        return Err(PlanError::invalid(field, "give one of `named`, `position` or `joints`"));
+    }
+    let model = robot.map(PlanRobot::model);
+    match model.and_then(|m| m.named_pose(name)) {
+        Some(q) => Ok(Endpoint { joints: Some(q.to_vec()), named: None, ..e }),
+        None => {
+            let known: Vec<&str> =
+                model.map(|m| m.named_poses.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+            Err(PlanError::invalid(
+                format!("{field}.named"),
+                format!(
+                    "no named pose \"{name}\": named poses are the SRDF group_states of a URDF arm's group (this arm \
+                     has: {})",
+                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                ),
+            ))
+        }
     }
 }
 
@@ -186,6 +216,8 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
             format!("must be between {MIN_TOOL_SPEED} and {MAX_TOOL_SPEED} mm/s, got {v}"),
         ));
     }
+    let start = resolve_named("start", start, robot.as_ref())?;
+    let goal = resolve_named("goal", goal, robot.as_ref())?;
     super::size::check_limits(request, &arm)?;
     let start_point = check_endpoint("start", &start, &arm, robot.as_ref())?;
     let goal_field = match &request.segments {

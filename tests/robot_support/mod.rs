@@ -158,20 +158,26 @@ impl UrdfCheck {
     /// The link pairs a self-collision check looks at: every pair except the SRDF's `disabled`
     /// ones, links of one rigid body (joined by fixed joints) and bodies joined by one joint.
     pub fn checked_pairs(&self, disabled: &[(usize, usize)]) -> Vec<(usize, usize)> {
+        let fixed: Vec<usize> = (0..self.joints.len()).filter(|&j| self.joints[j].1 == "fixed").collect();
+        self.checked_pairs_rigid(disabled, &fixed)
+    }
+
+    /// [`Self::checked_pairs`] where the joints `rigid` (indices) do not move.
+    pub fn checked_pairs_rigid(&self, disabled: &[(usize, usize)], rigid: &[usize]) -> Vec<(usize, usize)> {
         let n = self.links.len();
-        // Rigid bodies: links joined by fixed joints share a label.
+        // Rigid bodies: links joined by joints that do not move share a label.
         let mut body: Vec<usize> = (0..n).collect();
         for _ in 0..n {
-            for j in self.joints.iter().filter(|j| j.1 == "fixed") {
+            for j in rigid.iter().map(|&j| &self.joints[j]) {
                 let m = body[j.2].min(body[j.3]);
                 body[j.2] = m;
                 body[j.3] = m;
             }
         }
         let adjacent = |a: usize, b: usize| {
-            self.joints
-                .iter()
-                .any(|j| j.1 != "fixed" && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a)))
+            self.joints.iter().enumerate().any(|(k, j)| {
+                !rigid.contains(&k) && ((body[j.2] == a && body[j.3] == b) || (body[j.2] == b && body[j.3] == a))
+            })
         };
         let mut pairs = Vec::new();
         for a in 0..n {
@@ -193,17 +199,26 @@ impl UrdfCheck {
         self.links.iter().position(|l| l == name).unwrap()
     }
 
-    /// Every link's world pose: the product of `origin · Rot(axis, q)` from the root down.
+    /// Every link's world pose: the product of `origin · Rot(axis, q)` (or `origin ·
+    /// Trans(1000 q axis)` for a prismatic joint, q in m) from the root down.
     pub fn poses(&self, values: &[(&str, f64)]) -> Vec<Isometry3<f64>> {
         let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; self.links.len()];
         let root = (0..self.links.len()).find(|&l| !self.joints.iter().any(|j| j.3 == l)).unwrap();
         pose[root] = Some(Isometry3::identity());
         for _ in 0..self.links.len() {
-            for (name, _, parent, child, origin, axis) in &self.joints {
+            for (name, kind, parent, child, origin, axis) in &self.joints {
                 if let (Some(p), None) = (pose[*parent], pose[*child]) {
                     let q = values.iter().find(|(n, _)| n == name).map_or(0.0, |v| v.1);
-                    let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), q);
-                    pose[*child] = Some(p * origin * Isometry3::from_parts(Translation3::identity(), turn));
+                    // A fixed joint does not move (its axis may be zero: urdfdom ignores it).
+                    let motion = if kind == "fixed" || q == 0.0 {
+                        Isometry3::identity()
+                    } else if kind == "prismatic" {
+                        Isometry3::from_parts(Translation3::from(axis * (1000.0 * q)), UnitQuaternion::identity())
+                    } else {
+                        let turn = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), q);
+                        Isometry3::from_parts(Translation3::identity(), turn)
+                    };
+                    pose[*child] = Some(p * origin * motion);
                 }
             }
         }

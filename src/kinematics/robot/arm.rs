@@ -9,8 +9,12 @@ use crate::kinematics::KinematicsError;
 use crate::limits::MAX_LENGTH_MM;
 use crate::math::{Iso3, Real, TAU, UnitQuat, Vec3};
 
-/// Most joints an arm may have.
-pub const MAX_JOINTS: usize = 12;
+/// Most joints an arm may have (D-H rows; a URDF chain's moving joints, mimic joints included).
+/// 24 holds every chain of the `example-robot-data` robots (the longest root-to-leaf chain
+/// has 15 moving joints) with room for a dual arm on a torso and a rail; the per-configuration
+/// frame buffers of FK, IK and collision checks are `MAX_JOINTS + 1` frames on the stack
+/// (2.4 KB), and the numerical IK's work grows linearly with it.
+pub const MAX_JOINTS: usize = 24;
 pub use crate::kinematics::robot::names::MAX_JOINT_NAME;
 
 /// One row of the D-H table (mm, rad). Eq. (1) of the paper.

@@ -146,6 +146,7 @@ mod tests {
             meshes: Default::default(),
             max_acceleration: None,
             max_jerk: None,
+            convex_parts: None,
         }
     }
 

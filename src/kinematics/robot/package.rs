@@ -41,6 +41,9 @@ pub struct PackageChoice {
     /// Without a group: the chain's last link.
     #[serde(default)]
     pub tip_link: Option<String>,
+    /// Each mesh as at most this many convex pieces (2 to 16) instead of its hull.
+    #[serde(default)]
+    pub convex_parts: Option<usize>,
 }
 
 fn refuse(field: &str, message: impl Into<String>) -> KinematicsError {
@@ -335,6 +338,7 @@ impl RobotFiles {
             meshes,
             max_acceleration: None,
             max_jerk: None,
+            convex_parts: choice.convex_parts,
         })
     }
 }
