@@ -3,7 +3,7 @@
 # Eyrie: build with the pinned Rust toolchain, run as a non-root user on distroless.
 #   docker build -f docker/Dockerfile -t eyrie .
 #   docker run --rm -p 8080:8080 eyrie
-# tests/container_cmd.rs reads this file's ENV, CMD, HEALTHCHECK and STOPSIGNAL and runs the
+# tests/cli/container_cmd.rs reads this file's ENV, CMD, HEALTHCHECK and STOPSIGNAL and runs the
 # binary exactly so; keep those instructions in exec (JSON) form on one line each.
 
 # ---- builder: the toolchain the project is developed and tested with (rust-version 1.95) ----

@@ -1,4 +1,4 @@
-"""Ruckig's time-optimal jerk-limited rest-to-rest motions, for tests/motion_jerk.rs.
+"""Ruckig's time-optimal jerk-limited rest-to-rest motions, for tests/motion/jerk.rs.
 
 Reads JSON cases on stdin: [{"start": [...], "goal": [...], "v": [...], "a": [...], "j": [...]}].
 Writes one JSON line per case: the duration (s) under Synchronization.Phase and under

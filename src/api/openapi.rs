@@ -1,5 +1,5 @@
 //! The OpenAPI document, derived with utoipa, served at `/openapi.json` and committed at
-//! `openapi/openapi.json` (regenerate with `EYRIE_WRITE_OPENAPI=1 cargo test --test api_openapi`
+//! `openapi/openapi.json` (regenerate with `EYRIE_WRITE_OPENAPI=1 cargo test --test api openapi::`
 //! or `eyrie serve --print-openapi > openapi/openapi.json`).
 
 use std::sync::OnceLock;

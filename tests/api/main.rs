@@ -1,0 +1,20 @@
+//! HTTP API tests: every route through the router (`oneshot`) or a loopback socket, the
+//! OpenAPI document, limits, errors, load, shutdown.
+
+#[path = "../api_support/mod.rs"]
+mod api_support;
+#[path = "../robot_support/mod.rs"]
+mod robot_support;
+
+mod arms;
+mod connections;
+mod endpoints;
+mod errors;
+mod hardening;
+mod hardening_more;
+mod load;
+mod mbm;
+mod openapi;
+mod runtime;
+mod shutdown;
+mod socket;

@@ -1,0 +1,18 @@
+//! Motion tests: joint-path search, timing (jerk-limited, blends), delivery of trajectories.
+
+mod dh_support;
+#[path = "../robot_support/mod.rs"]
+mod robot_support;
+
+mod arm;
+mod certificate;
+mod jerk;
+mod jerk_blend;
+mod lin;
+mod narrow;
+mod point;
+mod segments;
+mod timing;
+mod tool_shapes;
+mod urdf;
+mod urdf_modes;

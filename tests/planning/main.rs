@@ -1,0 +1,17 @@
+//! Planning tests: the optimisers, their quality against references, the benchmark runners.
+
+mod planning_support;
+#[path = "../robot_support/mod.rs"]
+mod robot_support;
+
+mod ablation;
+mod baselines_paper;
+mod bench_runner;
+mod bvh_equivalence;
+mod contract;
+mod execute;
+mod mbm_public;
+mod quality;
+mod refine;
+mod shapes_quality;
+mod unseen;
