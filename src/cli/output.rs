@@ -1,12 +1,15 @@
-//! What every verb writes: its result on stdout, or an error on stderr with exit code 2.
+//! What every verb writes: its result on stdout; failures go through [`super::CliError`].
 
 use std::process::ExitCode;
+
+use super::CliError;
+use crate::error_code::ErrorCode;
 
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> ExitCode {
     match serde_json::to_string_pretty(value) {
         Ok(s) => print_text(&s),
-        Err(e) => fail(&format!("could not encode the result: {e}")),
+        Err(e) => CliError::new(ErrorCode::Internal, format!("could not encode the result: {e}")).report(),
     }
 }
 
@@ -17,12 +20,6 @@ pub fn print_text(text: &str) -> ExitCode {
     match writeln!(out, "{text}").and_then(|()| out.flush()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => fail(&format!("could not write the result: {e}")),
+        Err(e) => CliError::new(ErrorCode::Internal, format!("could not write the result: {e}")).report(),
     }
-}
-
-/// Prints an error on stderr and returns exit code 2.
-pub fn fail(message: &str) -> ExitCode {
-    eprintln!("eyrie: {message}");
-    ExitCode::from(2)
 }

@@ -8,6 +8,8 @@ pub mod point_solid;
 pub mod pose;
 pub mod robot_body;
 pub mod scene;
+pub mod scene_robot;
+mod scene_values;
 pub mod segment_sphere;
 pub mod solid;
 pub mod solids;
