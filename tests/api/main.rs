@@ -15,6 +15,7 @@ mod hardening_more;
 mod load;
 mod mbm;
 mod openapi;
+mod robot_upload;
 mod runtime;
 mod shutdown;
 mod socket;

@@ -10,6 +10,7 @@ mod jerk;
 mod jerk_blend;
 mod lin;
 mod narrow;
+mod pick_place;
 mod point;
 mod segments;
 mod timing;

@@ -7,7 +7,7 @@
 //! and densely between samples. With a box that overlaps the inner knuckles, the grasp pose is
 //! refused naming the pair, and accepted once the allowed-collision matrix lets them touch.
 
-mod robot_support;
+use crate::robot_support;
 
 use eyrie::optimize::RunControl;
 use eyrie::pipeline::{Endpoint, PlanError, PlanRequest, execute};

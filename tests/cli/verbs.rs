@@ -2,8 +2,7 @@
 //! every form the API's `arm` takes, `--seed` the random seed, one error dialect (the API's error
 //! object on stderr, non-zero exit), `eyrie plan FILE|-`, current help texts, no colours in logs.
 
-#[path = "api_support/mod.rs"]
-mod support;
+use crate::api_support as support;
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};

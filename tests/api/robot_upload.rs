@@ -6,7 +6,7 @@
 //! plate. Bad archives (a bomb, `../`, a link, a size that lies, a missing mesh, too large a
 //! body) are each a 4xx naming what and where, within a bounded time.
 
-mod api_support;
+use crate::api_support;
 
 use std::io::Write;
 use std::time::{Duration, Instant};
