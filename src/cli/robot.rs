@@ -85,7 +85,7 @@ pub fn run(args: &RobotArgs) -> ExitCode {
 fn check(args: &CheckArgs) -> ExitCode {
     let (files, urdf) = match files_of(&args.path) {
         Ok(found) => found,
-        Err(e) => return super::output::fail(&e),
+        Err(e) => return super::CliError::invalid("path", e).report(),
     };
     let choice = PackageChoice {
         urdf: args.urdf.clone().or(urdf),

@@ -111,8 +111,11 @@ fn overlapping(robot: &RobotModel, q: &[Real]) -> Vec<PairContact> {
     out
 }
 
-/// The SRDF's `<group_state>`s as `(name, group, joint values by name)`.
-fn named_states(srdf: &str) -> Vec<(String, String, Vec<(String, Real)>)> {
+/// One SRDF `<group_state>`: `(name, group, joint values by name)`.
+type NamedState = (String, String, Vec<(String, Real)>);
+
+/// The SRDF's `<group_state>`s.
+fn named_states(srdf: &str) -> Vec<NamedState> {
     let Ok(doc) = roxmltree::Document::parse(srdf) else { return Vec::new() };
     doc.descendants()
         .filter(|n| n.has_tag_name("group_state"))

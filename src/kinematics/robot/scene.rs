@@ -106,7 +106,7 @@ pub fn apply(model: &RobotModel, scene: &SceneRobot) -> Result<RobotModel, Kinem
             if j == l
                 || other.shapes.is_empty()
                 || attached_here
-                || object.touch_links.iter().any(|t| *t == other.name)
+                || object.touch_links.contains(&other.name)
                 || scene.allows(&object.id, &other.name)
             {
                 continue;
