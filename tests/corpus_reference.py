@@ -1,4 +1,4 @@
-"""The reference of tests/kinematics_corpus.rs: every URDF and SRDF of example-robot-data.
+"""The reference of tests/kinematics/corpus.rs: every URDF and SRDF of example-robot-data.
 
 Reads no Eyrie code. For each URDF (sorted by path): the chain from the root link to the leaf
 with the most movable joints (revolute, continuous, prismatic; the first such leaf in document
