@@ -19,6 +19,7 @@ pub mod plan;
 pub mod planning;
 pub mod plots;
 pub mod scenarios;
+pub mod view;
 pub mod vocabulary;
 
 pub use api::app;

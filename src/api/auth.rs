@@ -11,9 +11,9 @@ use super::error::ApiError;
 use crate::error_code::ErrorCode;
 use crate::jobs::ErrorDetail;
 
-/// True when `path` is under `/v1`.
+/// True when `path` is under `/v1` and not a viewer page.
 fn protected(path: &str) -> bool {
-    path == "/v1" || path.starts_with("/v1/")
+    (path == "/v1" || path.starts_with("/v1/")) && !super::viewer::is_public(path)
 }
 
 /// True when the `Authorization` header carries `Bearer <expected>`; the scheme is
@@ -34,7 +34,8 @@ pub fn token_matches(header_value: Option<&[u8]>, expected: &str) -> bool {
 }
 
 /// Middleware: with a configured token, `/v1` requests without the right one get
-/// `401 UNAUTHORIZED`. Health, readiness, metrics and the document stay open.
+/// `401 UNAUTHORIZED`. Health, readiness, metrics, the document and the viewer's static pages
+/// stay open.
 pub async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Response {
     if let Some(expected) = state.config.api_token.as_deref()
         && protected(request.uri().path())

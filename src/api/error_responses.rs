@@ -100,6 +100,14 @@ error_set!(
     ReadOne: Unauthorized, NotFound
 );
 error_set!(
+    /// A read of one resource by id, computed on the worker pool.
+    PooledRead: Unauthorized, NotFound, Overloaded, TimedOut
+);
+error_set!(
+    /// A page or an asset of the viewer: static, no token.
+    Page: NotFound
+);
+error_set!(
     /// A read with query parameters.
     Query: Unauthorized, InvalidRequest @ [422]
 );

@@ -25,8 +25,10 @@ pub mod plan;
 pub mod plots;
 pub mod request_id;
 pub mod scenarios;
+pub mod scene;
 pub mod server;
 pub mod state;
+pub mod viewer;
 
 use axum::Router;
 use axum::extract::{DefaultBodyLimit, Request};
@@ -113,6 +115,8 @@ pub fn routes() -> OpenApiRouter<AppState> {
         .merge(benchmarks::router())
         .merge(plots::router())
         .merge(exports::router())
+        .merge(scene::router())
+        .merge(viewer::router())
         .merge(kinematics::router())
         .merge(collision::router())
         .merge(arms::router())

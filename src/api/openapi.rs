@@ -43,6 +43,7 @@ impl Modify for BearerToken {
         (name = "kinematics", description = "Forward and inverse kinematics, workspace"),
         (name = "scenarios", description = "Built-in presets"),
         (name = "arms", description = "Built-in and registered arms: D-H or URDF"),
+        (name = "viewer", description = "The browser viewer: static pages and their scripts, no token"),
         (name = "operations", description = "Health, readiness, metrics, this document")),
 )]
 pub struct ApiDoc;

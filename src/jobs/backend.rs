@@ -44,7 +44,10 @@ impl JobBackend {
         match self {
             JobBackend::Memory(runner) => {
                 let executor = executor.clone();
+                let spec = Arc::new(spec);
+                let kept = spec.clone();
                 let accepted = runner.submit_view(view, Box::new(move |ctx| executor(&spec, ctx)))?;
+                runner.store().keep_spec(accepted.id, kept);
                 Ok(JobView::clone(&accepted))
             }
             JobBackend::Redis(redis) => redis.submit(view, &spec).await,
@@ -56,6 +59,14 @@ impl JobBackend {
         match self {
             JobBackend::Memory(runner) => Ok(runner.store().get(id).map(|v| JobView::clone(&v))),
             JobBackend::Redis(redis) => redis.get(id).await,
+        }
+    }
+
+    /// The spec job `id` was submitted with, when the job is known.
+    pub async fn spec(&self, id: JobId) -> Result<Option<Arc<JobSpec>>, BackendError> {
+        match self {
+            JobBackend::Memory(runner) => Ok(runner.store().spec(id)),
+            JobBackend::Redis(redis) => Ok(redis.spec(id).await?.map(Arc::new)),
         }
     }
 

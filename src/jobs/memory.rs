@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use tokio::sync::watch;
 
 use super::model::{JobId, JobStatus, JobView};
+use super::spec::JobSpec;
 use super::store::{JobPage, JobStore, ListQuery, StatusCounts, StoreError};
 
 struct Record {
@@ -15,6 +16,7 @@ struct Record {
     cancel: Arc<AtomicBool>,
     inserted: u64,
     finished: Option<Instant>,
+    spec: Option<Arc<JobSpec>>,
 }
 
 struct Inner {
@@ -73,7 +75,7 @@ impl JobStore for MemoryStore {
         let finished = job.status.is_finished().then(Instant::now);
         let (view, _) = watch::channel(Arc::new(job));
         let id = view.borrow().id;
-        inner.jobs.insert(id, Record { view, cancel, inserted: seq, finished });
+        inner.jobs.insert(id, Record { view, cancel, inserted: seq, finished, spec: None });
         Ok(())
     }
 
@@ -96,6 +98,16 @@ impl JobStore for MemoryStore {
 
     fn remove(&self, id: JobId) {
         self.lock().jobs.remove(&id);
+    }
+
+    fn keep_spec(&self, id: JobId, spec: Arc<JobSpec>) {
+        if let Some(record) = self.lock().jobs.get_mut(&id) {
+            record.spec = Some(spec);
+        }
+    }
+
+    fn spec(&self, id: JobId) -> Option<Arc<JobSpec>> {
+        self.lock().jobs.get(&id).and_then(|r| r.spec.clone())
     }
 
     fn list(&self, query: &ListQuery) -> JobPage {

@@ -9,6 +9,7 @@ use tokio::sync::watch;
 use utoipa::ToSchema;
 
 use super::model::{JobId, JobStatus, JobView};
+use super::spec::JobSpec;
 
 /// Why a job could not be stored.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -70,6 +71,10 @@ pub trait JobStore: Send + Sync {
     fn update(&self, id: JobId, change: &mut dyn FnMut(&mut JobView)) -> Option<Arc<JobView>>;
     /// Forgets a job (used when the pool refuses it right after insertion).
     fn remove(&self, id: JobId);
+    /// Keeps the spec a job was submitted with, for as long as the job is kept.
+    fn keep_spec(&self, id: JobId, spec: Arc<JobSpec>);
+    /// The spec a job was submitted with, when kept.
+    fn spec(&self, id: JobId) -> Option<Arc<JobSpec>>;
     /// One page of jobs, newest first.
     fn list(&self, query: &ListQuery) -> JobPage;
     /// A receiver that sees every update of the job, for Server-Sent Events.

@@ -54,6 +54,8 @@ fn joint_path_report(model: &CollisionModel, joints: &[Vec<Real>], min_clearance
     }
 }
 
+/// The arm `request` plans with: the validated arm, with the scenario's link radius when the
+/// request gives no arm.
 pub(super) fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
     let mut arm = valid.arm.clone();
     // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.

@@ -2,6 +2,7 @@
 //! plan result. The only module that knows every stage.
 
 pub mod arm;
+pub mod drawing;
 pub mod error;
 pub mod execute;
 pub mod limits;

@@ -216,6 +216,19 @@ impl RedisJobs {
         Ok(self.record(id, true).await?.map(|r| r.view))
     }
 
+    /// The spec job `id` was submitted with, whichever replica took it.
+    pub async fn spec(&self, id: JobId) -> Result<Option<JobSpec>, BackendError> {
+        let mut conn = self.conn.clone();
+        let text: Option<String> = redis::cmd("HGET")
+            .arg(keys::job(id))
+            .arg("spec")
+            .query_async(&mut conn)
+            .await
+            .map_err(|e| unavailable(&e))?;
+        text.map(|t| serde_json::from_str(&t).map_err(|e| BackendError::Internal(format!("job {id}: spec: {e}"))))
+            .transpose()
+    }
+
     /// One page of jobs, newest first: the same list on every replica.
     pub async fn list(&self, query: &ListQuery) -> Result<JobPage, BackendError> {
         let key = query.status.map_or_else(keys::all, keys::status_set);

@@ -1,0 +1,47 @@
+//! What a drawing of an arm plan needs from the pipeline: the arm as planned, its robot model
+//! (the collision bodies on the chain), the collision model the motion was checked with, and
+//! the endpoints' joints resolved as the planner resolved them.
+
+use super::PlanSpec;
+use super::arm::{arm_for, kinematics, motion_model};
+use crate::kinematics::{ArmSpec, RobotModel};
+use crate::math::Real;
+use crate::motion::collision::CollisionModel;
+use crate::motion::endpoint::{orientation_of, resolve_joints};
+
+/// An arm plan's geometry.
+#[derive(Debug, Clone)]
+pub struct PlanGeometry {
+    /// The arm as planned (the scenario's link radius applied).
+    pub arm: ArmSpec,
+    /// Its robot model: a URDF arm's links, or [`RobotModel::from_dh`] of `arm`.
+    pub robot: RobotModel,
+    /// The collision model of every motion (clearance, self pairs, solids).
+    pub model: CollisionModel,
+    /// The start's joints (rad), when they resolve.
+    pub start: Option<Vec<Real>>,
+    /// The goal's joints (rad), when they resolve.
+    pub goal: Option<Vec<Real>>,
+}
+
+impl PlanGeometry {
+    /// The geometry of `spec`'s top-level start and goal (IK for a pose, with the planner's
+    /// seeds, so the same joints it planned from).
+    pub fn of(spec: &PlanSpec) -> Self {
+        let (request, valid) = (spec.request(), spec.resolved());
+        let arm = arm_for(request, valid);
+        let model = motion_model(request, valid, &arm);
+        let robot = match valid.robot.as_ref() {
+            Some(r) => r.model().clone(),
+            None => RobotModel::from_dh(&arm),
+        };
+        let kin = kinematics(valid, &arm);
+        let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
+        let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint).ok();
+        let goal = start.as_ref().and_then(|s| {
+            let hint = Some(orientation_of(kin, s));
+            resolve_joints(kin, &model, &valid.goal, "goal", Some(s), hint).ok()
+        });
+        Self { arm, robot, model, start, goal }
+    }
+}
