@@ -145,6 +145,9 @@ async function main() {
     go.hidden = false;
     go.addEventListener('click', () => player.show(scene.clearance.frame));
   }
+  for (const q of QUANTITIES) document.getElementById(`chart-${q}`).parentElement.hidden = !scene.joints;
+  document.getElementById('chart-convergence').parentElement.hidden = !scene.convergence.length;
+  document.getElementById('charts').hidden = !scene.joints && !scene.convergence.length;
   convergenceChart(document.getElementById('chart-convergence'), scene.convergence);
   window.eyrieViewer = { scene, view, player, highlighted: view.highlighted, markers: view.markers };
   document.body.dataset.ready = 'true';

@@ -160,7 +160,7 @@ export class SceneView {
       const marker = new T.Group();
       marker.name = 'closest-approach';
       marker.add(line([mark.point, mark.other_point], COLORS.marker));
-      marker.add(dot(mark.point, r * 0.8, COLORS.marker), dot(mark.other_point, r * 0.8, COLORS.marker));
+      marker.add(dot(mark.point, r * 1.2, COLORS.marker), dot(mark.other_point, r * 1.2, COLORS.marker));
       this.scene.add(marker);
       this.markers.clearance = marker;
     }
