@@ -217,5 +217,5 @@ async fn the_pages_are_static_under_a_policy_and_the_data_needs_the_token() {
         let answer = get(&app, &path).await;
         assert_eq!((answer.status, answer.code()), (StatusCode::UNAUTHORIZED, "UNAUTHORIZED"), "{path}");
     }
-    assert!(eyrie::api::viewer::asset_bytes() <= eyrie::api::viewer::ASSET_BUDGET_BYTES);
+    assert!(eyrie::api::routes::viewer::asset_bytes() <= eyrie::api::routes::viewer::ASSET_BUDGET_BYTES);
 }

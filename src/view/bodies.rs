@@ -5,7 +5,7 @@ use parry3d_f64::shape::Shape;
 use parry3d_f64::transformation::convex_hull;
 
 use super::{BodyShape, MAX_HULL_VERTICES, Pose7, SceneBody, SceneLink, SceneRobot};
-use crate::kinematics::robot::frame_pose;
+use crate::kinematics::robot::model::frame_pose;
 use crate::kinematics::{Frame, RobotModel};
 
 /// A parry pose as `[x, y, z, qx, qy, qz, qw]`.

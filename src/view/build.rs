@@ -9,13 +9,13 @@ use super::joints::{even_indices, series};
 use super::{
     BodyShape, ClearanceMark, MAX_SCENE_FRAMES, MAX_TOOL_PATH_POINTS, Scene, SceneFailure, SceneFrame, SceneObstacle,
 };
+use crate::collision::model::Contact;
 use crate::geometry::{Obstacle, ShapeKind};
 use crate::jobs::{JobOutput, JobSpec, JobStatus, JobView};
 use crate::math::Real;
-use crate::motion::collision::Contact;
-use crate::plan::drawing::PlanGeometry;
-use crate::plan::validate::Validated;
-use crate::plan::{Mode, PlanResult, PlanSpec};
+use crate::pipeline::drawing::PlanGeometry;
+use crate::pipeline::validated::Validated;
+use crate::pipeline::{Mode, PlanResult, PlanSpec};
 
 /// Why a job has no scene.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

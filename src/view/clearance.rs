@@ -5,11 +5,11 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query;
 use parry3d_f64::shape::{Ball, Shape, SharedShape};
 
-use crate::kinematics::robot::signed_distance;
+use crate::collision::model::{CollisionModel, Contact};
+use crate::kinematics::robot::model::signed_distance;
 use crate::kinematics::{PlacedShape, RobotModel};
 use crate::math::Real;
-use crate::motion::collision::{CollisionModel, Contact};
-use crate::plan::validate::Validated;
+use crate::pipeline::validated::Validated;
 
 /// What a contact names and where: the pair, its kind and the closest points (mm).
 pub struct Located {

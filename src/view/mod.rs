@@ -19,7 +19,7 @@ use crate::geometry::Obstacle;
 use crate::jobs::JobStatus;
 use crate::kinematics::JointLimit;
 use crate::math::Real;
-use crate::plan::Mode;
+use crate::pipeline::Mode;
 
 /// Most trajectory frames a scene carries; a longer trajectory is subsampled evenly (its first
 /// and last samples kept).
