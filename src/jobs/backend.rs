@@ -8,8 +8,9 @@ use futures_util::StreamExt;
 use super::backend_error::BackendError;
 use super::model::{JobId, JobUpdates, JobView};
 use super::redis::RedisJobs;
+use super::runner::Executor;
 use super::runner::JobRunner;
-use super::spec::{Executor, JobSpec};
+use super::spec::JobSpec;
 use super::store::{JobPage, ListQuery, StatusCounts};
 
 /// The job backend.

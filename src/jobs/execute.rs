@@ -4,8 +4,9 @@
 use std::sync::Arc;
 
 use super::model::{ErrorDetail, JobOutput};
+use super::runner::Executor;
 use super::runner::JobContext;
-use super::spec::{Executor, JobSpec};
+use super::spec::JobSpec;
 use crate::benchmark::{BenchProgress, Threads, run_bench_on};
 use crate::mbm::{MbmProgress, MbmSpec, run_problems};
 use crate::optimize::{Progress, RunControl};

@@ -19,6 +19,6 @@ pub use model::{
     ErrorDetail, JobAccepted, JobId, JobKind, JobLinks, JobOutput, JobProgress, JobStatus, JobUpdates, JobView,
 };
 pub use pool::{PoolStats, SubmitError, WorkerPool};
-pub use runner::{EnqueueError, JobContext, JobRunner, JobWork, ProgressSink};
-pub use spec::{Executor, JobSpec};
+pub use runner::{EnqueueError, Executor, JobContext, JobRunner, JobWork, ProgressSink};
+pub use spec::JobSpec;
 pub use store::{JobPage, JobStore, ListQuery, StatusCounts, StoreError};

@@ -9,12 +9,17 @@ use tokio::sync::oneshot;
 
 use super::model::{ErrorDetail, JobId, JobKind, JobOutput, JobProgress, JobStatus, JobView, now_ms};
 use super::pool::{SubmitError, WorkerPool};
+use super::spec::JobSpec;
 use super::store::{JobStore, StoreError};
 use crate::error_code::ErrorCode;
 use crate::optimize::optimizer::Progress;
 
 /// Shortest time between two progress updates written to the store (the last one always is).
 pub const PROGRESS_INTERVAL: Duration = Duration::from_millis(20);
+
+/// Runs a job's spec on a worker thread, reporting through the context. The service provides
+/// it (it also records the plan-duration metric).
+pub type Executor = Arc<dyn Fn(&JobSpec, &JobContext) -> Result<JobOutput, ErrorDetail> + Send + Sync>;
 
 /// The work of one job: runs on a worker thread, reports through the context.
 pub type JobWork = Box<dyn FnOnce(&JobContext) -> Result<JobOutput, ErrorDetail> + Send>;

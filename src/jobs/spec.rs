@@ -1,12 +1,9 @@
 //! What a job computes, as data: the validated plan spec or the benchmark spec. Stored with the
 //! job, so that any replica rebuilds the work from it.
 
-use std::sync::Arc;
-
 use serde::{Deserialize, Serialize};
 
-use super::model::{ErrorDetail, JobKind, JobOutput};
-use super::runner::JobContext;
+use super::model::JobKind;
 use crate::benchmark::BenchSpec;
 use crate::mbm::MbmSpec;
 use crate::pipeline::PlanSpec;
@@ -33,7 +30,3 @@ impl JobSpec {
         }
     }
 }
-
-/// Runs a job's spec on a worker thread, reporting through the context. The service provides
-/// it (it also records the plan-duration metric).
-pub type Executor = Arc<dyn Fn(&JobSpec, &JobContext) -> Result<JobOutput, ErrorDetail> + Send + Sync>;

@@ -30,7 +30,8 @@ use super::backend_error::BackendError;
 use super::model::{ErrorDetail, JobId, JobKind, JobStatus, JobView, now_ms};
 use super::pool::{SubmitError, WorkerPool};
 use super::runner::EnqueueError;
-use super::spec::{Executor, JobSpec};
+use super::runner::Executor;
+use super::spec::JobSpec;
 use super::store::{JobPage, ListQuery, StatusCounts, StoreError};
 use crate::error_code::ErrorCode;
 

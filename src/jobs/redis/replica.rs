@@ -14,7 +14,7 @@ use super::settings::RedisSettings;
 use crate::jobs::backend_error::BackendError;
 use crate::jobs::model::JobId;
 use crate::jobs::pool::WorkerPool;
-use crate::jobs::spec::Executor;
+use crate::jobs::runner::Executor;
 
 /// Counters of this replica, for `/metrics`.
 #[derive(Debug, Default)]
