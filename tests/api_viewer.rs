@@ -155,9 +155,12 @@ async fn a_failed_job_s_scene_shows_the_goal_with_the_pair_of_its_error() {
 #[tokio::test]
 async fn a_point_job_s_scene_has_its_path_and_a_benchmark_has_none() {
     let (_, app) = app_with(config(1, 4));
-    let done =
-        job(&app, "/v1/jobs", &json!({ "scenario": "paper/four", "population": 10, "iterations": 20, "seed": 3 }))
-            .await;
+    let done = job(
+        &app,
+        "/v1/jobs",
+        &json!({ "scenario": "paper/four", "population": 10, "iterations": 20, "seed": 3, "refine": false }),
+    )
+    .await;
     let s = scene(&app, &done).await;
     assert_eq!((&s["mode"], s.get("robot")), (&json!("point"), None));
     assert_eq!(s["path"], done["result"]["path"]["points"]);
