@@ -9,12 +9,14 @@ use std::time::Duration;
 use clap::ValueEnum;
 use tracing_subscriber::EnvFilter;
 
+use super::error::{CliError, from_flag_message};
 use crate::api::http::server::{self, ConnectionLimits, DEFAULT_HEADER_TIMEOUT_SECS, DEFAULT_MAX_CONNECTIONS};
 use crate::api::http::state::{
     DEFAULT_DEADLINE_MS, DEFAULT_JOB_TTL_SECS, DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_DEADLINE_MS, DEFAULT_MAX_JOBS,
-    DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
+    DEFAULT_MAX_ROBOT_UPLOAD_BYTES, DEFAULT_QUEUE, DEFAULT_SSE_KEEP_ALIVE_MS, MAX_SSE_KEEP_ALIVE_MS,
 };
 use crate::api::{AppState, ServiceConfig, app, openapi};
+use crate::error_code::ErrorCode;
 use crate::jobs::JobBackend;
 use crate::jobs::redis::settings::default_replica_id;
 use crate::jobs::redis::{RedisJobs, RedisSettings};
@@ -55,6 +57,9 @@ pub struct ServeArgs {
     /// Largest request body (bytes).
     #[arg(long, env = "EYRIE_MAX_BODY_BYTES", default_value_t = DEFAULT_MAX_BODY_BYTES)]
     pub max_body_bytes: usize,
+    /// Largest robot archive body of `PUT /v1/arms/{name}` (`.tar.gz` or `.zip`, bytes).
+    #[arg(long, env = "EYRIE_MAX_ROBOT_UPLOAD_BYTES", default_value_t = DEFAULT_MAX_ROBOT_UPLOAD_BYTES)]
+    pub max_robot_upload_bytes: usize,
     /// Deadline of `POST /v1/plan` without `deadline_ms` (ms).
     #[arg(long, env = "EYRIE_DEFAULT_DEADLINE_MS", default_value_t = DEFAULT_DEADLINE_MS)]
     pub default_deadline_ms: u64,
@@ -113,6 +118,7 @@ impl ServeArgs {
             ("--job-ttl-secs", self.job_ttl_secs),
             ("--max-jobs", self.max_jobs as u64),
             ("--max-body-bytes", self.max_body_bytes as u64),
+            ("--max-robot-upload-bytes", self.max_robot_upload_bytes as u64),
             ("--default-deadline-ms", self.default_deadline_ms),
             ("--max-deadline-ms", self.max_deadline_ms),
             ("--sse-keep-alive-ms", self.sse_keep_alive_ms),
@@ -136,6 +142,7 @@ impl ServeArgs {
             job_ttl: Duration::from_secs(self.job_ttl_secs),
             max_jobs: self.max_jobs,
             max_body_bytes: self.max_body_bytes,
+            max_robot_upload_bytes: self.max_robot_upload_bytes,
             default_deadline_ms: self.default_deadline_ms,
             max_deadline_ms: self.max_deadline_ms,
             api_token: self.api_token.clone().filter(|t| !t.is_empty()),
@@ -177,9 +184,12 @@ impl ServeArgs {
     }
 }
 
+/// Logs go to stderr, coloured only when it is a terminal and the format is text.
 fn init_tracing(format: LogFormat) {
+    use std::io::IsTerminal;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
-    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr);
+    let ansi = format == LogFormat::Text && std::io::stderr().is_terminal();
+    let builder = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_ansi(ansi);
     // A second initialisation (tests) is harmless; ignore it.
     let _ = match format {
         LogFormat::Text => builder.try_init(),
@@ -267,8 +277,9 @@ async fn serve(args: ServeArgs) -> Result<Stopped, String> {
         let replica = settings.replica_id.clone();
         let jobs = RedisJobs::connect(settings, state.jobs.pool().clone(), state.executor.clone()).await?;
         jobs.start();
-        tracing::info!(replica, "jobs live in Redis, shared with the other replicas");
-        state = state.with_redis(jobs);
+        let arms = crate::jobs::redis::arms::RedisArms::connect(&jobs.settings().url).await?;
+        tracing::info!(replica, "jobs and registered arms live in Redis, shared with the other replicas");
+        state = state.with_redis(jobs).with_arms(crate::api::arm_store::ArmStore::redis(arms));
     }
     let evict_every = (state.config.job_ttl / 10).clamp(Duration::from_secs(1), Duration::from_secs(60));
     let store = state.store().clone();
@@ -306,6 +317,18 @@ async fn serve(args: ServeArgs) -> Result<Stopped, String> {
     Ok(stopped)
 }
 
+/// A start-up failure: a refused flag (`--queue must …`) or an unusable address names its
+/// field; anything else (the runtime, the Redis connection) is `INTERNAL` with its reason.
+fn startup_error(message: &str) -> CliError {
+    if message.starts_with("--") {
+        return from_flag_message(message);
+    }
+    if message.starts_with("cannot bind") {
+        return CliError::invalid("bind", message);
+    }
+    CliError::new(ErrorCode::Internal, message)
+}
+
 /// Runs `eyrie serve`.
 #[allow(clippy::needless_pass_by_value)]
 pub fn run(args: ServeArgs) -> ExitCode {
@@ -316,7 +339,9 @@ pub fn run(args: ServeArgs) -> ExitCode {
     init_tracing(args.log_format);
     let runtime = match tokio::runtime::Builder::new_multi_thread().enable_all().thread_name("eyrie-http").build() {
         Ok(rt) => rt,
-        Err(e) => return super::output::fail(&format!("cannot start the async runtime: {e}")),
+        Err(e) => {
+            return CliError::new(ErrorCode::Internal, format!("cannot start the async runtime: {e}")).report();
+        }
     };
     let outcome = runtime.block_on(serve(args));
     // Worker threads still busy (a forced stop) are not waited for.
@@ -324,13 +349,13 @@ pub fn run(args: ServeArgs) -> ExitCode {
     match outcome {
         Ok(Stopped::Clean) => ExitCode::SUCCESS,
         Ok(Stopped::Cancelled) => {
-            eprintln!("eyrie: work was cancelled at shutdown (grace period over)");
-            ExitCode::from(EXIT_CANCELLED)
+            CliError::new(ErrorCode::Cancelled, "work was cancelled at shutdown (grace period over)")
+                .with_exit(EXIT_CANCELLED)
+                .report()
         }
         Ok(Stopped::Forced) => {
-            eprintln!("eyrie: second signal; stopped at once");
-            ExitCode::from(EXIT_FORCED)
+            CliError::new(ErrorCode::Cancelled, "second signal; stopped at once").with_exit(EXIT_FORCED).report()
         }
-        Err(e) => super::output::fail(&e),
+        Err(e) => startup_error(&e).report(),
     }
 }
