@@ -19,6 +19,10 @@ pub struct SceneObstacles {
     pub robot: super::scene_robot::SceneRobot,
 }
 
+/// Longest MoveIt object `id` (characters): with a part's suffix it stays within
+/// [`super::obstacle::MAX_OBSTACLE_ID`].
+pub const MAX_SCENE_ID: usize = super::obstacle::MAX_OBSTACLE_ID - 32;
+
 /// Converts `scene` (the request's `planning_scene`, reported as field `field`).
 pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles, GeometryError> {
     let top = scene.as_object().ok_or_else(|| invalid(field, "must be a MoveIt PlanningScene object"))?;
@@ -42,6 +46,9 @@ pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles,
             out.ignored.push(format!("{of}.{key}"));
         }
         let id = o.get("id").and_then(Value::as_str).unwrap_or_default().to_owned();
+        if id.chars().count() > MAX_SCENE_ID {
+            return Err(invalid(&format!("{of}.id"), format!("must be at most {MAX_SCENE_ID} characters")));
+        }
         if !id.is_empty() && out.robot.allowed_always.contains(&id) {
             // Allowed to touch everything: MoveIt never checks it.
             continue;

@@ -6,11 +6,16 @@ use axum::extract::{FromRequest, Request};
 use axum::http::{HeaderMap, StatusCode, header};
 use serde::de::DeserializeOwned;
 
+use super::server::{BodyTimeout, DEFAULT_BODY_TIMEOUT_SECS};
 use crate::api::errors::api_error::ApiError;
 use crate::error_code::ErrorCode;
 use crate::jobs::ErrorDetail;
 
-/// A JSON request body of type `T`; rejections are [`ApiError`]s.
+/// The body-read timeout of a request served without the accept loop (tests through the router).
+const DEFAULT_BODY_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(DEFAULT_BODY_TIMEOUT_SECS);
+
+/// A JSON request body of type `T`, read within the connection's body-read timeout (`408`
+/// `INVALID_REQUEST` naming `body` after it); rejections are [`ApiError`]s.
 #[derive(Debug, Clone)]
 pub struct ApiJson<T>(pub T);
 
@@ -42,7 +47,17 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
 
 /// The whole body, within the body limit (413 past it, 400 when it cannot be read).
 pub async fn body_bytes<S: Send + Sync>(req: Request, state: &S) -> Result<Bytes, ApiError> {
-    Bytes::from_request(req, state).await.map_err(|e| {
+    let limit = req.extensions().get::<BodyTimeout>().map_or(DEFAULT_BODY_TIMEOUT, |t| t.0);
+    let read = tokio::time::timeout(limit, Bytes::from_request(req, state)).await.map_err(|_| {
+        ApiError::with_status(
+            StatusCode::REQUEST_TIMEOUT,
+            ErrorDetail::invalid(
+                "body",
+                format!("the body did not arrive within {} s of the headers", limit.as_secs_f64()),
+            ),
+        )
+    })?;
+    read.map_err(|e| {
         if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
             ApiError::new(ErrorDetail::new(ErrorCode::PayloadTooLarge, "the body is larger than the limit"))
         } else {

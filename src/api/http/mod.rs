@@ -2,6 +2,7 @@
 //! extractor, request ids, the bearer token and the metrics registry.
 
 pub mod auth;
+pub mod idle;
 pub mod json;
 pub mod metrics;
 pub mod peer;
