@@ -23,6 +23,7 @@ pub mod optimize;
 pub mod pipeline;
 pub mod plots;
 pub mod scenarios;
+pub mod view;
 pub mod vocabulary;
 
 pub use api::app;

@@ -23,6 +23,7 @@ const LAYERS: &[&[&str]] = &[
     &["pipeline"],
     &["benchmark", "mbm"],
     &["jobs", "plots"],
+    &["view"],
     &["api"],
     &["cli"],
     &["lib", "main"],

@@ -8,8 +8,9 @@ use futures_util::StreamExt;
 use super::backend_error::BackendError;
 use super::model::{JobId, JobUpdates, JobView};
 use super::redis::RedisJobs;
+use super::runner::Executor;
 use super::runner::JobRunner;
-use super::spec::{Executor, JobSpec};
+use super::spec::JobSpec;
 use super::store::{JobPage, ListQuery, StatusCounts};
 
 /// The job backend.
@@ -27,7 +28,10 @@ impl JobBackend {
         match self {
             JobBackend::Memory(runner) => {
                 let executor = executor.clone();
+                let spec = Arc::new(spec);
+                let kept = spec.clone();
                 let accepted = runner.submit_view(view, Box::new(move |ctx| executor(&spec, ctx)))?;
+                runner.store().keep_spec(accepted.id, kept);
                 Ok(JobView::clone(&accepted))
             }
             JobBackend::Redis(redis) => redis.submit(view, &spec).await,
@@ -39,6 +43,14 @@ impl JobBackend {
         match self {
             JobBackend::Memory(runner) => Ok(runner.store().get(id).map(|v| JobView::clone(&v))),
             JobBackend::Redis(redis) => redis.get(id).await,
+        }
+    }
+
+    /// The spec job `id` was submitted with, when the job is known.
+    pub async fn spec(&self, id: JobId) -> Result<Option<Arc<JobSpec>>, BackendError> {
+        match self {
+            JobBackend::Memory(runner) => Ok(runner.store().spec(id)),
+            JobBackend::Redis(redis) => Ok(redis.spec(id).await?.map(Arc::new)),
         }
     }
 

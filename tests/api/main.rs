@@ -20,3 +20,4 @@ mod robot_upload;
 mod runtime;
 mod shutdown;
 mod socket;
+mod viewer;

@@ -103,6 +103,14 @@ error_set!(
     ReadOne: Unauthorized, NotFound
 );
 error_set!(
+    /// A read of one resource by id, computed on the worker pool.
+    PooledRead: Unauthorized, NotFound, Overloaded, TimedOut
+);
+error_set!(
+    /// A page or an asset of the viewer: static, no token.
+    Page: NotFound
+);
+error_set!(
     /// An export of a finished job's trajectory.
     Export: Unauthorized, NotFound, JobFailed, NoTrajectory
 );

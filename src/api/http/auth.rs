@@ -11,9 +11,14 @@ use crate::api::errors::api_error::ApiError;
 use crate::error_code::ErrorCode;
 use crate::jobs::ErrorDetail;
 
-/// True when `path` is under `/v1`.
+/// True when `path` is under `/v1` and not a viewer page.
 fn protected(path: &str) -> bool {
-    path == "/v1" || path.starts_with("/v1/")
+    (path == "/v1" || path.starts_with("/v1/")) && !viewer_page(path)
+}
+
+/// True for a job's viewer page, `/v1/jobs/{id}/view`: static, it opens without the token.
+fn viewer_page(path: &str) -> bool {
+    path.strip_prefix("/v1/jobs/").and_then(|rest| rest.strip_suffix("/view")).is_some_and(|id| !id.contains('/'))
 }
 
 /// True when the `Authorization` header carries `Bearer <expected>`; the scheme is
@@ -34,7 +39,8 @@ pub fn token_matches(header_value: Option<&[u8]>, expected: &str) -> bool {
 }
 
 /// Middleware: with a configured token, `/v1` requests without the right one get
-/// `401 UNAUTHORIZED`. Health, readiness, metrics and the document stay open.
+/// `401 UNAUTHORIZED`. Health, readiness, metrics, the document and the viewer's static pages
+/// stay open.
 pub async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Response {
     if let Some(expected) = state.config.api_token.as_deref()
         && protected(request.uri().path())
@@ -70,5 +76,7 @@ mod tests {
         assert!(!token_matches(Some(b"s3cret"), "s3cret"));
         assert!(!token_matches(None, "s3cret"));
         assert!(protected("/v1/plan") && !protected("/healthz") && !protected("/v10"));
+        assert!(!protected("/v1/jobs/00000000-0000-4000-8000-000000000000/view") && !protected("/viewer/app.js"));
+        assert!(protected("/v1/jobs/00000000-0000-4000-8000-000000000000/scene") && protected("/v1/jobs/a/b/view"));
     }
 }

@@ -12,6 +12,8 @@ pub mod metrics;
 pub mod plan;
 pub mod plots;
 pub mod scenarios;
+pub mod scene;
+pub mod viewer;
 
 use utoipa_axum::router::OpenApiRouter;
 
@@ -26,6 +28,8 @@ pub fn resources() -> OpenApiRouter<AppState> {
         .merge(benchmarks::router())
         .merge(plots::router())
         .merge(exports::router())
+        .merge(scene::router())
+        .merge(viewer::router())
         .merge(kinematics::router())
         .merge(collision::router())
         .merge(arms::router())

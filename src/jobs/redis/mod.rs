@@ -31,7 +31,8 @@ use super::backend_error::BackendError;
 use super::model::{ErrorDetail, JobId, JobKind, JobStatus, JobView, now_ms};
 use super::pool::{SubmitError, WorkerPool};
 use super::runner::EnqueueError;
-use super::spec::{Executor, JobSpec};
+use super::runner::Executor;
+use super::spec::JobSpec;
 use super::store::{JobPage, ListQuery, StatusCounts, StoreError};
 use crate::error_code::ErrorCode;
 
@@ -188,6 +189,19 @@ impl RedisJobs {
     /// The job, whichever replica created or runs it.
     pub async fn get(&self, id: JobId) -> Result<Option<JobView>, BackendError> {
         Ok(self.record(id, true).await?.map(|r| r.view))
+    }
+
+    /// The spec job `id` was submitted with, whichever replica took it.
+    pub async fn spec(&self, id: JobId) -> Result<Option<JobSpec>, BackendError> {
+        let mut conn = self.conn.clone();
+        let text: Option<String> = redis::cmd("HGET")
+            .arg(keys::job(id))
+            .arg("spec")
+            .query_async(&mut conn)
+            .await
+            .map_err(|e| unavailable(&e))?;
+        text.map(|t| serde_json::from_str(&t).map_err(|e| BackendError::Internal(format!("job {id}: spec: {e}"))))
+            .transpose()
     }
 
     /// One page of jobs, newest first: the same list on every replica.
