@@ -458,13 +458,16 @@ async fn a_body_that_stops_arriving_is_answered_408_after_the_body_timeout() {
 #[tokio::test]
 async fn urdf_velocity_limits_are_checked_at_registration() {
     let (_, app) = app_with(config(1, 4));
-    for velocity in ["1e-20", "-1", "0"] {
+    for velocity in ["1e-20", "-1", "nan"] {
         let answer = send(&app, Method::PUT, "/v1/arms/slow", &json!({ "urdf": urdf_with("j1", velocity) })).await;
         assert_eq!(answer.status, StatusCode::UNPROCESSABLE_ENTITY, "{velocity}: {}", answer.text);
         assert!(answer.text.contains("velocity"), "{velocity}: {}", answer.text);
     }
-    let answer = send(&app, Method::PUT, "/v1/arms/slow", &json!({ "urdf": urdf_with("j1", "0.25") })).await;
-    assert_eq!(answer.status, StatusCode::CREATED, "{}", answer.text);
+    // 0 is urdfdom's default, which MoveIt reads as no bound: Eyrie's default speed applies.
+    for velocity in ["0", "0.25"] {
+        let answer = send(&app, Method::PUT, "/v1/arms/slow", &json!({ "urdf": urdf_with("j1", velocity) })).await;
+        assert!(answer.status.is_success(), "{velocity}: {}", answer.text);
+    }
     let arm = get(&app, "/v1/arms/slow").await;
     assert_eq!(arm.status, StatusCode::OK);
 }

@@ -183,7 +183,7 @@ fn bad_robots_are_refused_with_a_reason() {
     let e = build(&UrdfInput { urdf: &prismatic, tip_link: Some("ee_link"), ..UrdfInput::default() }).unwrap_err();
     assert!(e.to_string().contains("elbow_joint") && e.to_string().contains("prismatic"), "{e}");
     let mut long = String::from("<robot name=\"long\"><link name=\"l0\"/>");
-    for i in 1..=13 {
+    for i in 1..=25 {
         long += &format!(
             "<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"continuous\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/></joint>",
             i - 1
@@ -191,7 +191,7 @@ fn bad_robots_are_refused_with_a_reason() {
     }
     long += "</robot>";
     let e = build(&UrdfInput { urdf: &long, ..UrdfInput::default() }).unwrap_err();
-    assert!(e.to_string().contains("13 joints"), "{e}");
+    assert!(e.to_string().contains("25 moving joints"), "{e}");
     let huge = "x".repeat(2 << 20);
     assert!(build(&UrdfInput { urdf: &huge, ..UrdfInput::default() }).unwrap_err().to_string().contains("bytes"));
 }

@@ -47,13 +47,16 @@ pub async fn closed_while_queued(started: &AtomicBool) {
         return std::future::pending().await;
     };
     loop {
+        // Looked at after a poll, not before: work handed to an idle worker (after its
+        // validation off the runtime) starts within it, so a half-closed request that never
+        // waits is still answered.
+        tokio::time::sleep(POLL).await;
         if started.load(Ordering::Relaxed) {
             return std::future::pending().await;
         }
         if flag.load(Ordering::Relaxed) {
             return;
         }
-        tokio::time::sleep(POLL).await;
     }
 }
 

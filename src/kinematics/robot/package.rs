@@ -239,6 +239,15 @@ impl RobotFiles {
     fn package_folders(&self, pkg: &str) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for path in self.paths() {
+            // Every ancestor folder named `pkg` is a candidate, not only the file's own folder.
+            let mut prefix = 0;
+            while let Some(slash) = path[prefix..].find('/') {
+                let ancestor = &path[..prefix + slash];
+                if ancestor.rsplit('/').next() == Some(pkg) && !out.iter().any(|f| f == ancestor) {
+                    out.push(ancestor.to_owned());
+                }
+                prefix += slash + 1;
+            }
             let folder = folder_of(path);
             let named = folder.rsplit('/').next() == Some(pkg);
             let declared = path.rsplit('/').next() == Some("package.xml")

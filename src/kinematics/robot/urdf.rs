@@ -328,12 +328,16 @@ fn parse_joint(node: Node<'_, '_>, links: &[UrdfLink]) -> Result<(UrdfJoint, Mim
         // A movable joint's limit is used by every plan: refuse at once what no plan accepts.
         Some(l) if matches!(kind, JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic) => {
             let v = number(l, "velocity", &format!("{what} <limit>"))?;
-            if !(MIN_JOINT_VELOCITY..=MAX_JOINT_VELOCITY).contains(&v) {
+            if v == 0.0 {
+                // urdfdom's default, which MoveIt reads as "no velocity bound": Eyrie's default speed.
+                None
+            } else if !(MIN_JOINT_VELOCITY..=MAX_JOINT_VELOCITY).contains(&v) {
                 return Err(err(format!(
                     "{what}: <limit velocity> must be between {MIN_JOINT_VELOCITY} and {MAX_JOINT_VELOCITY} rad/s (m/s for a prismatic joint), got {v}"
                 )));
+            } else {
+                Some(v)
             }
-            Some(v)
         }
         Some(l) => Some(number(l, "velocity", &format!("{what} <limit>"))?).filter(|&v| v > 0.0),
         None => None,
