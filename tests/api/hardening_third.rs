@@ -359,8 +359,8 @@ async fn jerk_limits_count_in_the_sample_bound_before_any_planning() {
 
 #[tokio::test]
 async fn a_collision_check_given_up_at_its_deadline_frees_its_worker() {
-    let (state, app) = app_with(ServiceConfig { default_deadline_ms: 300, ..config(1, 4) });
-    // 1,000 boxes and 10,000 configurations: minutes of work if nobody stops it.
+    let (state, app) = app_with(ServiceConfig { default_deadline_ms: 30, ..config(1, 4) });
+    // 1,000 boxes and 10,000 configurations: far more than the 30 ms deadline if nobody stops it.
     let obstacles: Vec<Value> = (0..1000)
         .map(|k| {
             let (x, y) = (f64::from(k % 40) * 60.0 - 1200.0, f64::from(k / 40) * 60.0 - 750.0);
