@@ -328,11 +328,11 @@ fn registered_arm_body(doc: &mut Value) {
     }
 }
 
-/// A registered arm's name: `[A-Za-z0-9_.-]{1,64}`, not a built-in one.
+/// A registered arm's name: `[a-z0-9][a-z0-9_-]{0,63}` (lower case, no dots), not a built-in one.
 fn arm_names(doc: &mut Value) {
     let mut reserved: Vec<&str> = BUILTIN_ARMS.to_vec();
     reserved.push("default");
-    let name = json!({ "type": "string", "pattern": "^[A-Za-z0-9_.-]+$", "minLength": 1,
+    let name = json!({ "type": "string", "pattern": "^[a-z0-9][a-z0-9_-]*$", "minLength": 1,
         "maxLength": arm_store::MAX_ARM_NAME, "not": { "enum": reserved } });
     for method in ["put", "delete"] {
         if let Some(Value::Array(params)) = doc.pointer_mut(&format!("/paths/~1v1~1arms~1{{name}}/{method}/parameters"))
