@@ -39,6 +39,7 @@ CROSS_FIELD_RULES = [
     ("URDF/SRDF text must describe a robot", r"arm|urdf|srdf", r"urdf|srdf|robot|xml|<"),
     ("deadline within this server's maximum (the document gives the default maximum)", r"deadline_ms", r"server's maximum"),
     ("an endpoint is one of a named pose, a position or joints", r"^(start|goal)", r"give one of"),
+    ("ids and names are printable text (no control characters)", r"(^|\.)(id|name)$|\.id$", r"printable"),
     ("the archive query parameters go with an archive body (the Content-Type decides)", r"^query$", r"go with an archive body"),
     ("distinct joint names", r"joint_names", r"already the name"),
     ("a sequence: `goal` or `segments`, in arm mode, its last segment stops (blend_radius 0), the budget covers every PTP segment",
