@@ -74,7 +74,12 @@ class DenseChecker:
                 centres.append(centre)
                 radii.append(radius)
                 owner.append(link)
-        self.local = np.asarray(centres)
+        # Each sphere's centre in its link's parent-joint frame (the link frame's fixed placement).
+        parents = [self.model.frames[f].parentJoint for f in self.frames]
+        self.joint_ids = sorted(set(parents))
+        self.sphere_joint = np.asarray([self.joint_ids.index(j) for j in parents], dtype=int)
+        self.local = np.asarray([self.model.frames[f].placement.act(np.asarray(c, dtype=float))
+                                 for f, c in zip(self.frames, centres)])
         self.radii = np.asarray(radii)
         pairs = checked_pairs(robot.spheres_urdf, robot.srdf, set(robot.joints))
         index_a, index_b = [], []
@@ -90,16 +95,18 @@ class DenseChecker:
 
     def centres(self, configurations):
         """World sphere centres (K, S, 3) for configurations (K, dof) of the chain (rad)."""
-        out = np.empty((len(configurations), len(self.radii), 3))
+        rotations = np.empty((len(configurations), len(self.joint_ids), 3, 3))
+        translations = np.empty((len(configurations), len(self.joint_ids), 3))
         q = pinocchio.neutral(self.model)
         for k, values in enumerate(configurations):
             q[self.q_index] = values
-            pinocchio.framesForwardKinematics(self.model, self.data, q)
-            poses = {f: self.data.oMf[f] for f in set(self.frames)}
-            for s, frame in enumerate(self.frames):
-                pose = poses[frame]
-                out[k, s] = pose.rotation @ self.local[s] + pose.translation
-        return out
+            pinocchio.forwardKinematics(self.model, self.data, q)
+            for j, joint in enumerate(self.joint_ids):
+                pose = self.data.oMi[joint]
+                rotations[k, j] = pose.rotation
+                translations[k, j] = pose.translation
+        owner = self.sphere_joint
+        return np.einsum("ksij,sj->ksi", rotations[:, owner], self.local) + translations[:, owner]
 
     def margins(self, configurations, primitives):
         """Smallest margin (m) of each configuration: spheres against primitives and pairs."""

@@ -18,6 +18,7 @@ import collections
 import json
 import math
 import pathlib
+import signal
 import statistics
 import subprocess
 import sys
@@ -172,6 +173,8 @@ def main():
     parser.add_argument("--json", type=pathlib.Path, help="write every row here")
     parser.add_argument("--log", type=pathlib.Path, default=pathlib.Path("/dev/null"), help="the workers' stderr")
     args = parser.parse_args()
+    # A SIGTERM unwinds like Ctrl-C, so the server and the workers are stopped.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     by_robot = collections.defaultdict(list)
     for family in args.dirs:
         by_robot[family.resolve().parent].append(family)
