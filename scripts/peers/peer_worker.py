@@ -21,7 +21,9 @@ of the planning call (MPLib: `plan_qpos` with TOPP-RA; OMPL: solve and simplify)
 
 import json
 import pathlib
+import re
 import sys
+import tempfile
 import time
 
 import mplib
@@ -50,11 +52,24 @@ def fcl_geometry(primitive):
     raise ValueError(f"unsupported primitive {primitive.kind!r}")
 
 
+def resolved_urdf(urdf, folder):
+    """A copy of `urdf` in `folder` whose mesh file names are absolute paths (`package://` and
+    relative names taken from the URDF's own folder), so MPLib writes nothing beside the
+    benchmark's files (it would write `*_mplib.urdf` there)."""
+    base = pathlib.Path(urdf).resolve().parent
+    text = pathlib.Path(urdf).read_text()
+    text = re.sub(r'filename="(?:package://)?(?!/)([^"]+)"', lambda m: f'filename="{base / m.group(1)}"', text)
+    copy = pathlib.Path(folder) / pathlib.Path(urdf).name
+    copy.write_text(text)
+    return copy
+
+
 class World:
     """MPLib's planner and planning world for one robot, with one scene's objects at a time."""
 
     def __init__(self, urdf, srdf, tip_link):
-        self.planner = mplib.Planner(urdf, tip_link, srdf=srdf)
+        self.scratch = tempfile.TemporaryDirectory(prefix="peer-worker-")
+        self.planner = mplib.Planner(resolved_urdf(urdf, self.scratch.name), tip_link, srdf=srdf)
         self.objects = []
         self.allow_unchecked_pairs(urdf, srdf, tip_link)
 

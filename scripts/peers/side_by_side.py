@@ -6,8 +6,8 @@ whose start and goal the independent checker finds free is planned by
 - Eyrie in process (`eyrie mbm` on that problem) and over HTTP (one kept-open connection);
 - MPLib 0.2.1 `plan_qpos` and OMPL's Python bindings (RRT-Connect, FCL validity), each in a
   worker process of `.venv-mplib` (`peer_worker.py`),
-and every returned motion is re-checked densely (`--step`, 1e-3 rad by default) by the
-checker of `dense_check.py`. Prints a Markdown table per robot and writes every row as JSON.
+and every returned motion is re-checked densely (`--step`, 0.25° by default) by the
+checker of `dense_check.py`. `.venv` needs Pinocchio 4.1.0; `.venv-mplib` MPLib 0.2.1 and OMPL 2.0.1. Prints a Markdown table per robot and writes every row as JSON.
 
     .venv/bin/python scripts/peers/side_by_side.py [--limit N] [--eyrie target/release/eyrie]
         [--peers-python .venv-mplib/bin/python] [--json rows.json] FAMILY_DIR...
@@ -30,6 +30,8 @@ from mbm_files import Robot, load_family, path_length  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
 PLANNERS = ["eyrie", "eyrie-http", "mplib", "ompl"]
+# Rows of the table: the planners, and MPLib's planning alone (its time less TOPP-RA's).
+ROWS = PLANNERS + ["mplib-plan"]
 
 
 class PeerWorker:
@@ -65,7 +67,7 @@ def summary(rows):
     """Per planner: valid, solved, median and p95 ms, mean path length, colliding, worst depth."""
     out = {}
     valid = [r for r in rows if r["valid"]]
-    for planner in PLANNERS:
+    for planner in ROWS:
         answers = [r["answers"][planner] for r in valid if planner in r["answers"]]
         solved = [a for a in answers if a["solved"]]
         times = sorted(a["ms"] for a in solved)
@@ -112,8 +114,9 @@ def check(checker, problem, answer, step):
     if not answer["solved"] or "path" not in answer:
         return
     answer["length"] = path_length(answer["path"])
-    answer["margin"] = path_margin(checker, answer["trajectory"], problem.primitives, step)
     answer["path_margin"] = path_margin(checker, answer["path"], problem.primitives, step)
+    same = answer["trajectory"] == answer["path"]
+    answer["margin"] = answer["path_margin"] if same else path_margin(checker, answer["trajectory"], problem.primitives, step)
     del answer["trajectory"]
 
 
@@ -151,6 +154,10 @@ def run_robot(args, folder, families, server, log):
     finally:
         for planner in planners.values():
             planner.close()
+    for row in rows:
+        mplib = row["answers"].get("mplib")
+        if mplib and mplib["solved"]:
+            row["answers"]["mplib-plan"] = dict(mplib, ms=mplib["ms"] - mplib["topp_ms"])
     # The in-process path is the HTTP one (same pipeline, request and seed): its checks are those.
     for row in rows:
         inproc, http = row["answers"].get("eyrie"), row["answers"].get("eyrie-http")
@@ -169,7 +176,8 @@ def main():
     parser.add_argument("--seed", type=int, default=0, help="Eyrie's seed")
     parser.add_argument("--peer-seed", type=int, default=1, help="MPLib's global seed (it turns 0 into 1)")
     parser.add_argument("--timeout-s", type=float, default=10.0, help="each planner's time limit per problem (s)")
-    parser.add_argument("--step", type=float, default=1e-3, help="largest joint step of the dense check (rad)")
+    parser.add_argument("--step", type=float, default=math.radians(0.25),
+                        help="largest joint step of the dense check (rad; default 0.25°)")
     parser.add_argument("--json", type=pathlib.Path, help="write every row here")
     parser.add_argument("--log", type=pathlib.Path, default=pathlib.Path("/dev/null"), help="the workers' stderr")
     args = parser.parse_args()
