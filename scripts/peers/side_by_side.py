@@ -148,6 +148,9 @@ def run_robot(args, folder, families, server, log):
                     check(checker, problem, answer, args.step)
                     row["answers"][name] = answer
             rows.append(row)
+            if args.rows:
+                with open(args.rows, "a") as out:
+                    out.write(json.dumps(row) + "\n")
             brief = " ".join(f"{n}={a['ms']:.1f}" if a.get("ms") is not None else f"{n}=–"
                              for n, a in row["answers"].items())
             print(f"{robot.name} {problem.family} {problem.index}: {brief}", file=sys.stderr, flush=True)
@@ -178,7 +181,8 @@ def main():
     parser.add_argument("--timeout-s", type=float, default=10.0, help="each planner's time limit per problem (s)")
     parser.add_argument("--step", type=float, default=math.radians(0.25),
                         help="largest joint step of the dense check (rad; default 0.25°)")
-    parser.add_argument("--json", type=pathlib.Path, help="write every row here")
+    parser.add_argument("--json", type=pathlib.Path, help="write the tables and every row here at the end")
+    parser.add_argument("--rows", type=pathlib.Path, help="append each problem's row here as it is done (JSON lines)")
     parser.add_argument("--log", type=pathlib.Path, default=pathlib.Path("/dev/null"), help="the workers' stderr")
     args = parser.parse_args()
     # A SIGTERM unwinds like Ctrl-C, so the server and the workers are stopped.
