@@ -213,13 +213,24 @@ impl CollisionModel {
     /// diameter of its bounding ball), [`Contact`]'s `link` is the link index
     /// ([`Self::link_name`]).
     pub fn from_robot(robot: &RobotModel, spheres: &[Sphere], clearance: Real, self_collision: bool) -> Self {
+        Self::from_robot_among(robot, spheres, Solids::default(), clearance, self_collision)
+    }
+
+    /// [`Self::from_robot`] among `solids` too, as [`Self::with_solids`] makes it, with the fast
+    /// scene built once.
+    pub fn from_robot_among(
+        robot: &RobotModel,
+        spheres: &[Sphere],
+        solids: Solids,
+        clearance: Real,
+        self_collision: bool,
+    ) -> Self {
         let bodies = RobotBodies::new(robot, self_collision);
         let capsules =
             bodies.bodies.iter().enumerate().map(|(b, x)| CapsuleSpec { segment: b, length: 2.0 * x.radius }).collect();
         let pair_levels = bodies.pairs.iter().map(|&(i, j)| (bodies.bodies[i].frame, j)).collect();
-        let fast = bodies
-            .all_balls()
-            .then(|| Arc::new(FastScene::new(spheres, &Solids::default(), clearance, SOLID_CLEARANCE_CAP)));
+        let fast =
+            bodies.all_balls().then(|| Arc::new(FastScene::new(spheres, &solids, clearance, SOLID_CLEARANCE_CAP)));
         Self {
             rows: Vec::new(),
             convention: DhConvention::Standard,
@@ -229,7 +240,7 @@ impl CollisionModel {
             centers: Vec::new(),
             reach: Vec::new(),
             link_radius: 0.0,
-            solids: Solids::default(),
+            solids,
             clearance,
             robot: Some(Arc::new(bodies)),
             spheres: spheres.to_vec(),

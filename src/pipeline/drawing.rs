@@ -2,8 +2,10 @@
 //! (the collision bodies on the chain), the collision model the motion was checked with, and
 //! the endpoints' joints resolved as the planner resolved them.
 
+use std::time::Instant;
+
 use super::PlanSpec;
-use super::arm::{arm_for, kinematics, motion_model};
+use super::context::PlanContext;
 use crate::collision::model::CollisionModel;
 use crate::kinematics::{ArmSpec, RobotModel};
 use crate::math::Real;
@@ -28,20 +30,20 @@ impl PlanGeometry {
     /// The geometry of `spec`'s top-level start and goal (IK for a pose, with the planner's
     /// seeds, so the same joints it planned from).
     pub fn of(spec: &PlanSpec) -> Self {
-        let (request, valid) = (spec.request(), spec.resolved());
-        let arm = arm_for(request, valid);
-        let model = motion_model(request, valid, &arm);
+        let ctx = PlanContext::new(spec, Instant::now());
+        let valid = ctx.valid;
         let robot = match valid.robot.as_ref() {
             Some(r) => r.model().clone(),
-            None => RobotModel::from_dh(&arm),
+            None => RobotModel::from_dh(&ctx.arm),
         };
-        let kin = kinematics(valid, &arm);
+        let (kin, model) = (ctx.kinematics(), ctx.model());
         let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
-        let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint).ok();
+        let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), hint).ok();
         let goal = start.as_ref().and_then(|s| {
             let hint = Some(orientation_of(kin, s));
-            resolve_joints(kin, &model, &valid.goal, "goal", Some(s), hint).ok()
+            resolve_joints(kin, model, &valid.goal, "goal", Some(s), hint).ok()
         });
+        let (arm, model) = ctx.into_arm_and_model();
         Self { arm, robot, model, start, goal }
     }
 }

@@ -1,11 +1,12 @@
 //! The planning pipeline's entry point: validate → build the problem → run the optimiser →
 //! refine → report both paths → (motion) follow the path with the arm.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
+use super::context::PlanContext;
 use super::validated::Validated;
 use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult, PlanSpec};
 use crate::geometry::segment_sphere::P3;
@@ -30,13 +31,13 @@ pub fn execute_spec(spec: &PlanSpec, control: &mut RunControl<'_>) -> Result<Pla
 }
 
 fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> Result<PlanResult, PlanError> {
-    let (request, valid) = (spec.request(), spec.resolved());
-    let deadline = request.deadline_ms.map(|ms| started + Duration::from_millis(ms));
+    let ctx = PlanContext::new(spec, started);
+    let (request, valid) = (ctx.request, ctx.valid);
     let mut result = match (request.motion, valid.mode) {
-        _ if request.segments.is_some() => super::sequence::plan_sequence(request, valid, control, started, deadline),
-        (super::Motion::Lin, _) => super::lin::plan_lin(request, valid, started),
-        (_, Mode::Point) => plan_point_mode(request, valid, control, started, deadline),
-        (_, Mode::Arm) => plan_arm_mode(request, valid, control, started, deadline),
+        _ if request.segments.is_some() => super::segments_mode::plan_sequence(&ctx, control),
+        (super::Motion::Lin, _) => super::lin_mode::plan_lin(&ctx),
+        (_, Mode::Point) => plan_point_mode(&ctx, control),
+        (_, Mode::Arm) => super::arm_mode::plan_arm_mode(&ctx, control),
     }?;
     result.shapes = valid.solids.specs().to_vec();
     if !valid.scene_ignored.is_empty() {
@@ -50,17 +51,6 @@ fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> 
         });
     }
     Ok(result)
-}
-
-/// Arm mode: the motion engineer's hook (joint-space planning of every link capsule).
-fn plan_arm_mode(
-    request: &PlanRequest,
-    valid: &Validated,
-    control: &mut RunControl<'_>,
-    started: Instant,
-    deadline: Option<Instant>,
-) -> Result<PlanResult, PlanError> {
-    super::arm::plan_arm_mode(request, valid, control, started, deadline)
 }
 
 /// The point problem of a validated request.
@@ -94,13 +84,8 @@ pub fn path_report(problem: &PointProblem, points: &[P3]) -> PathReport {
     }
 }
 
-fn plan_point_mode(
-    request: &PlanRequest,
-    valid: &Validated,
-    control: &mut RunControl<'_>,
-    started: Instant,
-    deadline: Option<Instant>,
-) -> Result<PlanResult, PlanError> {
+fn plan_point_mode(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    let (request, valid, deadline) = (ctx.request, ctx.valid, ctx.deadline);
     let problem = point_problem(request, valid);
     let optimizer = registry::optimizer(request.algorithm)?;
     let budget = Budget {
@@ -168,13 +153,7 @@ fn plan_point_mode(
         segments: None,
         details: None,
     };
-    attach_motion(request, valid, &mut result)?;
-    result.elapsed_ms = started.elapsed().as_secs_f64() * 1e3;
+    super::motion_step::attach_motion(ctx, &mut result)?;
+    result.elapsed_ms = ctx.elapsed_ms();
     Ok(result)
-}
-
-/// Point mode's last stage, the motion engineer's hook: follow `result.path` with the arm and
-/// fill `trajectory`, `tool_path` and `path.joints`, or explain in `warnings` why not.
-fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
-    super::motion_step::attach_motion(request, valid, result)
 }

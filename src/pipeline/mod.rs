@@ -1,19 +1,20 @@
 //! The pipeline: plan request JSON → validated problem → optimiser → path → joint trajectory →
 //! plan result. The only module that knows every stage.
 
-pub mod arm;
+pub mod arm_mode;
+pub mod context;
 pub mod drawing;
 pub mod error;
 pub mod execute;
 pub mod limits;
-pub mod lin;
+pub mod lin_mode;
 pub mod motion_step;
 pub mod obstacles;
 pub mod request;
 pub mod result;
 pub mod scene_arm;
 pub mod segment;
-pub mod sequence;
+pub mod segments_mode;
 pub mod size;
 pub mod spec;
 pub mod validate;

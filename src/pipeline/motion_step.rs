@@ -2,29 +2,33 @@
 //! ([`crate::motion::delivery::follow`]) and fill `trajectory`, `tool_path` and `path.joints`, or say in
 //! `warnings` why the arm cannot follow it (with the numbers).
 
-use super::arm::{kinematics, motion_model};
-use super::validated::Validated;
-use super::{PlanError, PlanRequest, PlanResult};
+use super::context::PlanContext;
+use super::{PlanError, PlanResult};
 use crate::motion::delivery::follow::{FollowSettings, follow_point_path_among};
 
 /// Attaches the arm's motion along `result.path` to `result`.
-pub fn attach_motion(request: &PlanRequest, valid: &Validated, result: &mut PlanResult) -> Result<(), PlanError> {
+pub fn attach_motion(ctx: &PlanContext<'_>, result: &mut PlanResult) -> Result<(), PlanError> {
+    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
     let settings = FollowSettings {
         velocity_scaling: request.velocity_scaling,
         acceleration_scaling: request.acceleration_scaling,
         dt: request.dt,
         clearance: request.clearance,
     };
-    let model = motion_model(request, valid, &valid.arm);
-    let kin = kinematics(valid, &valid.arm);
-    match follow_point_path_among((&valid.arm, kin), &result.path.points, &valid.start, &valid.goal, &model, &settings)
-    {
+    match follow_point_path_among(
+        (arm, ctx.kinematics()),
+        &result.path.points,
+        &valid.start,
+        &valid.goal,
+        ctx.model(),
+        &settings,
+    ) {
         Ok(motion) => {
             result.path.joints = Some(motion.joints);
             result.trajectory = Some(motion.delivered.trajectory);
             result.tool_path = Some(motion.delivered.tool_path);
             let scaling = request.acceleration_scaling;
-            result.jerk_limit = valid.arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * scaling).collect());
+            result.jerk_limit = arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * scaling).collect());
         }
         Err(warning) => result.warnings.push(warning),
     }

@@ -1,7 +1,7 @@
 //! The common last stage of both modes: time a certified joint path, sample it, verify the
 //! samples ([`super::verify`]) and report the tool path actually followed.
 //!
-//! **Timing cascade.** The blended, near time-optimal timing ([`time_path_blended`]) is tried
+//! **Timing cascade.** The blended, near time-optimal timing ([`crate::motion::timing::time_path_blended`]) is tried
 //! first with each blend size of [`BLEND_DEVIATIONS`]; a blended motion leaves the certified
 //! polyline, so it is returned only when its samples pass [`verify_trajectory`] (limits and the
 //! certified collision re-check between samples). When every blended attempt fails, the exact
@@ -31,9 +31,7 @@ use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
 use crate::motion::Trajectory;
 use crate::motion::timing::blend::{BlendedPath, DEFAULT_MAX_DEVIATION};
-use crate::motion::timing::{
-    TimedPath, TimingMethod, time_path, time_path_blended, time_path_jerk, time_path_jerk_blended,
-};
+use crate::motion::timing::{TimedPath, TimingMethod, time_blended, time_path, time_path_jerk, time_path_jerk_blended};
 
 /// Blend sizes (rad) tried in turn before the exact polyline timing.
 pub const BLEND_DEVIATIONS: [Real; 2] = [DEFAULT_MAX_DEVIATION, DEFAULT_MAX_DEVIATION / 5.0];
@@ -180,22 +178,26 @@ fn deliver_inner(
         }
         return finish(arm, model, &stopping, (start, goal), &settings);
     }
+    // The polyline timing and each deviation's blends are built once: the blends are checked
+    // for collision and then timed, the polyline is the fallback and every blend's yardstick.
+    let polyline = time_path(joints, v, a, velocity_scaling, acceleration_scaling).map_err(|e| e.to_string())?;
     for &max_deviation in deviations {
-        if certified.is_some() && an_arc_collides(model, &BlendedPath::new(joints, max_deviation)) {
+        let blended = BlendedPath::new(joints, max_deviation);
+        if certified.is_some() && an_arc_collides(model, &blended) {
             continue;
         }
-        let Ok(timed) = time_path_blended(joints, v, a, velocity_scaling, acceleration_scaling, max_deviation) else {
+        let scalings = (velocity_scaling, acceleration_scaling);
+        let Ok(faster) = time_blended(&polyline, blended, v, a, scalings, max_deviation) else {
             continue;
         };
-        if timed.method() == TimingMethod::Polyline {
+        let Some(timed) = faster else {
             break; // no corner to blend, or blending is no faster: the fallback below
-        }
+        };
         if let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings) {
             return Ok(delivered);
         }
     }
-    let timed = time_path(joints, v, a, velocity_scaling, acceleration_scaling).map_err(|e| e.to_string())?;
-    finish(arm, model, &timed, (start, goal), &settings)
+    finish(arm, model, &polyline, (start, goal), &settings)
 }
 
 #[cfg(test)]

@@ -137,19 +137,36 @@ pub fn time_path_blended(
 ) -> Result<TimedPath, TimingError> {
     let polyline = time_path(path, max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let blended = BlendedPath::new(path, max_deviation);
+    let scaling = (velocity_scaling, acceleration_scaling);
+    Ok(time_blended(&polyline, blended, max_velocity, max_acceleration, scaling, max_deviation)?.unwrap_or(polyline))
+}
+
+/// The blended timing of `blended` (the path `polyline` times exactly, blended at most
+/// `max_deviation` rad from its corners) under the limits scaled by `(velocity, acceleration)`
+/// scalings; `None` when `polyline` is at least as fast (no corner could be blended, or the path
+/// is a single segment). For a caller that builds the blends once and reuses the polyline
+/// timing across several deviations.
+pub fn time_blended(
+    polyline: &TimedPath,
+    blended: BlendedPath,
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    (velocity_scaling, acceleration_scaling): (Real, Real),
+    max_deviation: Real,
+) -> Result<Option<TimedPath>, TimingError> {
     if blended.arcs() == 0 && blended.pieces().iter().all(|p| p.stop_at_end) {
-        return Ok(polyline);
+        return Ok(None);
     }
     let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let profile = Profile::solve(&blended, &vmax, &amax)?;
     if profile.duration() >= polyline.duration {
-        return Ok(polyline);
+        return Ok(None);
     }
-    Ok(TimedPath {
+    Ok(Some(TimedPath {
         duration: profile.duration(),
-        end: polyline.end,
+        end: polyline.end.clone(),
         kind: Kind::Blended { path: Box::new(blended), profile: Box::new(profile), max_deviation },
-    })
+    }))
 }
 
 /// Times `path` (rad) with jerk-limited S-curves along C² splines through its waypoints,

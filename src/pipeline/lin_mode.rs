@@ -2,13 +2,11 @@
 //! straight tool line ([`crate::motion::delivery::lin`]) and build the [`PlanResult`], or answer
 //! `PLANNING_FAILED` with the reason, the fraction achieved and the pose where it stopped.
 
-use std::time::Instant;
-
 use serde_json::json;
 
-use super::arm::{kinematics, motion_model, polyline_length, tool_points};
-use super::validated::Validated;
-use super::{Endpoint, PathReport, PlanError, PlanRequest, PlanResult};
+use super::arm_mode::{polyline_length, tool_points};
+use super::context::PlanContext;
+use super::{Endpoint, PathReport, PlanError, PlanResult};
 use crate::collision::clearance_bound::min_clearance_bound;
 use crate::collision::model::CollisionModel;
 use crate::kinematics::ArmSpec;
@@ -67,27 +65,27 @@ pub fn lin_motion(
     Ok((joints, delivered, line))
 }
 
-/// Plans `request` as a LIN motion.
-pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> Result<PlanResult, PlanError> {
-    let arm = &valid.arm;
-    let kin = kinematics(valid, arm);
-    let model = motion_model(request, valid, arm);
+/// Plans `ctx`'s request as a LIN motion.
+pub fn plan_lin(ctx: &PlanContext<'_>) -> Result<PlanResult, PlanError> {
+    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
+    let kin = ctx.kinematics();
+    let model = ctx.model();
     let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
-    let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
+    let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
     let settings = LinSettings {
         velocity_scaling: request.velocity_scaling,
         acceleration_scaling: request.acceleration_scaling,
         dt: request.dt,
         max_tool_speed: request.max_tool_speed,
     };
-    let (joints, delivered, line) = lin_motion((arm, kin), &model, &start, &valid.goal, &settings)?;
-    let warnings = super::arm::dt_warning(request.dt, delivered.dt).into_iter().collect();
+    let (joints, delivered, line) = lin_motion((arm, kin), model, &start, &valid.goal, &settings)?;
+    let warnings = super::arm_mode::dt_warning(request.dt, delivered.dt).into_iter().collect();
     let mut pts = Vec::new();
     let path = PathReport {
         points: joints.iter().map(|q| model.tool_point(q, &mut pts).to_array()).collect(),
-        length: polyline_length(&tool_points(&model, &joints, 2.0)),
+        length: polyline_length(&tool_points(model, &joints, 2.0)),
         // A lower bound along the joint path, never above the trajectory's samples.
-        min_clearance: match (min_clearance_bound(&model, &joints), delivered.trajectory.min_clearance) {
+        min_clearance: match (min_clearance_bound(model, &joints), delivered.trajectory.min_clearance) {
             (Some(b), Some(c)) => Some(b.min(c)),
             (b, c) => b.or(c),
         },
@@ -103,7 +101,7 @@ pub fn plan_lin(request: &PlanRequest, valid: &Validated, started: Instant) -> R
         path,
         convergence: Vec::new(),
         evaluations: 0,
-        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        elapsed_ms: ctx.elapsed_ms(),
         jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
         trajectory: Some(delivered.trajectory),
         tool_path: Some(delivered.tool_path),

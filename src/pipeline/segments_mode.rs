@@ -5,24 +5,21 @@
 //! and the cancel flag are checked before every segment (the error names the segment) and by
 //! the composer.
 
-use std::time::Instant;
-
 use serde_json::{Value, json};
 
-use super::arm::{arm_for, check_self_collision, kinematics, motion_model, polyline_length};
-use super::lin::lin_motion;
+use super::arm_mode::{check_self_collision, polyline_length};
+use super::context::PlanContext;
+use super::lin_mode::lin_motion;
 use super::segment::motion_of;
-use super::validated::Validated;
 use super::{Mode, Motion, PathReport, PlanError, PlanRequest, PlanResult, Segment, SegmentReport, Warning};
-use crate::collision::model::CollisionModel;
-use crate::kinematics::{ArmSpec, RobotModel};
+use crate::kinematics::RobotModel;
 use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
 use crate::motion::delivery::deliver::{Delivered, deliver};
 use crate::motion::delivery::lin::LinSettings;
 use crate::motion::delivery::sequence::{BLEND_SCALE, ComposeError, Composition, Part, SequenceLimits, compose};
 use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
-use crate::motion::search::arm_plan::{ArmSettings, plan_arm};
+use crate::motion::search::arm_plan::plan_arm;
 use crate::optimize::RunControl;
 
 /// One planned segment: its joint polyline, its rest-to-rest trajectory, its search figures.
@@ -95,27 +92,20 @@ fn too_many_samples(request: &PlanRequest, samples: usize) -> PlanError {
 }
 
 /// Plans `request`'s `segments` (validated) as one trajectory.
-pub fn plan_sequence(
-    request: &PlanRequest,
-    valid: &Validated,
-    control: &mut RunControl<'_>,
-    started: Instant,
-    deadline: Option<Instant>,
-) -> Result<PlanResult, PlanError> {
+pub fn plan_sequence(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
     let segments = request.segments.as_deref().unwrap_or_default();
-    let arm = arm_for(request, valid);
-    let kin = kinematics(valid, &arm);
-    let model = motion_model(request, valid, &arm);
+    let kin = ctx.kinematics();
+    let model = ctx.model();
     let first_goal = segments.first().and_then(|s| s.goal.joints.as_deref());
     let hint = first_goal.map(|q| orientation_of(kin, q));
-    let start = resolve_joints(kin, &model, &valid.start, "start", first_goal, hint)?;
+    let start = resolve_joints(kin, model, &valid.start, "start", first_goal, hint)?;
     let mut previous = start.clone();
     let mut planned: Vec<Planned> = Vec::with_capacity(segments.len());
     let mut samples = 1usize;
     let timed_out = || PlanError::TimedOut { deadline_ms: request.deadline_ms.unwrap_or(0) };
-    let passed = || deadline.is_some_and(|d| Instant::now() >= d);
     for (index, segment) in segments.iter().enumerate() {
-        if passed() {
+        if ctx.deadline_passed() {
             return Err(in_segment(index, timed_out()));
         }
         if control.cancelled() {
@@ -123,9 +113,8 @@ pub fn plan_sequence(
         }
         let blend_next = segment.blend_radius > 0.0;
         let blend_prev = index > 0 && segments[index - 1].blend_radius > 0.0;
-        let step =
-            plan_segment(request, (&arm, kin, &model), &previous, segment, blend_next || blend_prev, deadline, control)
-                .map_err(|e| in_segment(index, e))?;
+        let step = plan_segment(ctx, &previous, segment, blend_next || blend_prev, control)
+            .map_err(|e| in_segment(index, e))?;
         for d in std::iter::once(&step.full).chain(&step.half) {
             if d.dt != request.dt {
                 return Err(too_many_samples(request, MAX_TRAJECTORY_POINTS));
@@ -159,7 +148,7 @@ pub fn plan_sequence(
                 blend_radius: s.blend_radius,
             })
             .collect();
-        compose(&arm, &model, &parts, &limits, deadline)
+        compose(arm, model, &parts, &limits, ctx.deadline)
     };
     let score = |c: &Composition| {
         let kept = c.overlaps.iter().zip(segments).filter(|(m, s)| **m > 0 && s.blend_radius > 0.0).count();
@@ -246,7 +235,7 @@ pub fn plan_sequence(
         path,
         convergence: planned.iter().flat_map(|p| p.curve.iter().copied()).collect(),
         evaluations: planned.iter().map(|p| p.evaluations).sum(),
-        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        elapsed_ms: ctx.elapsed_ms(),
         trajectory: Some(composed.trajectory),
         tool_path: Some(composed.tool_path),
         warnings,
@@ -263,14 +252,13 @@ pub fn plan_sequence(
 /// `previous`, a certified path; LIN: the line) and its rest-to-rest timings (the half one
 /// when `near_blend`).
 fn plan_segment(
-    request: &PlanRequest,
-    (arm, kin, model): (&ArmSpec, Kinematics<'_>, &CollisionModel),
+    ctx: &PlanContext<'_>,
     previous: &[Real],
     segment: &Segment,
     near_blend: bool,
-    deadline: Option<Instant>,
     control: &mut RunControl<'_>,
 ) -> Result<Planned, PlanError> {
+    let (request, arm, kin, model) = (ctx.request, &ctx.arm, ctx.kinematics(), ctx.model());
     let scalings = std::iter::once(1.0).chain(near_blend.then_some(BLEND_SCALE));
     if motion_of(request, segment) == Motion::Lin {
         let mut timed = Vec::new();
@@ -298,16 +286,7 @@ fn plan_segment(
             Kinematics::Dh(arm) => check_self_collision(&RobotModel::from_dh(arm), previous, &goal)?,
         }
     }
-    let settings = ArmSettings {
-        algorithm: request.algorithm,
-        population: request.population,
-        iterations: request.iterations,
-        waypoints: request.waypoints,
-        seed: request.seed,
-        deadline: deadline.zip(request.deadline_ms),
-        refine: request.refine,
-    };
-    let plan = plan_arm(arm, model, previous, &goal, &settings, control)?;
+    let plan = plan_arm(arm, model, previous, &goal, &ctx.arm_settings(), control)?;
     let mut timed = Vec::new();
     for factor in scalings {
         let acc = request.acceleration_scaling * factor;

@@ -1,19 +1,17 @@
 //! Arm mode in the pipeline: resolve the joint endpoints, plan a certified joint path
 //! ([`crate::motion::search::arm_plan`]), time it, verify it and build the [`PlanResult`].
 
-use std::time::Instant;
-
 use serde_json::json;
 
-use super::validated::Validated;
-use super::{Mode, PathReport, PlanError, PlanRequest, PlanResult};
+use super::context::PlanContext;
+use super::{Mode, PathReport, PlanError, PlanResult};
 use crate::collision::clearance_bound::min_clearance_bound;
 use crate::collision::model::CollisionModel;
-use crate::kinematics::{ArmSpec, RobotModel};
+use crate::kinematics::RobotModel;
 use crate::math::Real;
 use crate::motion::delivery::deliver::deliver_certified;
-use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
-use crate::motion::search::arm_plan::{ArmSettings, plan_arm};
+use crate::motion::endpoint::{orientation_of, resolve_joints};
+use crate::motion::search::arm_plan::plan_arm;
 use crate::optimize::RunControl;
 
 /// Tool positions (mm) along the joint polyline `joints` (rad), about one per `step_mm`.
@@ -70,37 +68,6 @@ pub(super) fn dt_warning(requested: Real, used: Real) -> Option<super::Warning> 
     })
 }
 
-/// The arm `request` plans with: the validated arm, with the scenario's link radius when the
-/// request gives no arm.
-pub(super) fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
-    let mut arm = valid.arm.clone();
-    // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.
-    if request.arm.is_none()
-        && let Some(r) = request.scenario.as_deref().and_then(crate::scenarios::find).and_then(|s| s.link_radius)
-    {
-        arm.link_radius = r;
-    }
-    arm
-}
-
-/// The kinematics of `valid`'s arm: its URDF chain, else the D-H `arm`.
-pub(super) fn kinematics<'a>(valid: &'a Validated, arm: &'a ArmSpec) -> Kinematics<'a> {
-    match valid.robot.as_ref() {
-        Some(r) => Kinematics::Robot(r),
-        None => Kinematics::Dh(arm),
-    }
-}
-
-/// The collision model of every motion, as arm mode checks it: a URDF arm's bodies, else the
-/// D-H capsules and tool shapes; with the arm's self pairs when `self_collision` (the default).
-pub(super) fn motion_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
-    match valid.robot.as_ref() {
-        Some(r) => CollisionModel::from_robot(r.model(), &valid.obstacles, request.clearance, request.self_collision),
-        None => CollisionModel::for_arm(arm, &valid.obstacles, request.clearance, request.self_collision),
-    }
-    .with_solids(valid.solids.clone())
-}
-
 /// Refuses a start or goal in which the arm's links overlap (pairs of the robot model: for
 /// [`RobotModel::from_dh`] not on one link, not on links joined by one joint; for a URDF arm
 /// also not SRDF-disabled).
@@ -113,41 +80,26 @@ pub(super) fn check_self_collision(robot: &RobotModel, start: &[Real], goal: &[R
     Ok(())
 }
 
-/// Plans `request` in arm mode.
-pub fn plan_arm_mode(
-    request: &PlanRequest,
-    valid: &Validated,
-    control: &mut RunControl<'_>,
-    started: Instant,
-    deadline: Option<Instant>,
-) -> Result<PlanResult, PlanError> {
-    let arm = arm_for(request, valid);
+/// Plans `ctx`'s request in arm mode.
+pub fn plan_arm_mode(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
+    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
     let robot = valid.robot.as_ref();
-    let model = motion_model(request, valid, &arm);
-    let kin = kinematics(valid, &arm);
+    let model = ctx.model();
+    let kin = ctx.kinematics();
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
-    let start = resolve_joints(kin, &model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
-    let goal = resolve_joints(kin, &model, &valid.goal, "goal", Some(&start), Some(orientation_of(kin, &start)))?;
-    super::size::check_samples(request, &arm, &start, &goal)?;
+    let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
+    let goal = resolve_joints(kin, model, &valid.goal, "goal", Some(&start), Some(orientation_of(kin, &start)))?;
+    super::size::check_samples(request, arm, &start, &goal)?;
     if request.self_collision {
         match robot {
             Some(r) => check_self_collision(r.model(), &start, &goal)?,
-            None => check_self_collision(&RobotModel::from_dh(&arm), &start, &goal)?,
+            None => check_self_collision(&RobotModel::from_dh(arm), &start, &goal)?,
         }
     }
-    let settings = ArmSettings {
-        algorithm: request.algorithm,
-        population: request.population,
-        iterations: request.iterations,
-        waypoints: request.waypoints,
-        seed: request.seed,
-        deadline: deadline.zip(request.deadline_ms),
-        refine: request.refine,
-    };
-    let plan = plan_arm(&arm, &model, &start, &goal, &settings, control)?;
+    let plan = plan_arm(arm, model, &start, &goal, &ctx.arm_settings(), control)?;
     let delivered = deliver_certified(
-        &arm,
-        &model,
+        arm,
+        model,
         &plan.joints,
         plan.min_clearance,
         (request.velocity_scaling, request.acceleration_scaling, request.dt),
@@ -157,11 +109,11 @@ pub fn plan_arm_mode(
         message,
     })?;
     let warnings: Vec<_> = dt_warning(request.dt, delivered.dt).into_iter().collect();
-    let path = joint_path_report(&model, &plan.joints, plan.min_clearance, true);
+    let path = joint_path_report(model, &plan.joints, plan.min_clearance, true);
     let optimizer_path = if plan.optimizer_joints == plan.joints && plan.optimizer_free {
         path.clone()
     } else {
-        joint_path_report(&model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free)
+        joint_path_report(model, &plan.optimizer_joints, plan.optimizer_min_clearance, plan.optimizer_free)
     };
     Ok(PlanResult {
         algorithm: request.algorithm,
@@ -173,7 +125,7 @@ pub fn plan_arm_mode(
         path,
         convergence: plan.curve,
         evaluations: plan.evaluations,
-        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        elapsed_ms: ctx.elapsed_ms(),
         trajectory: Some(delivered.trajectory),
         tool_path: Some(delivered.tool_path),
         warnings,
