@@ -67,6 +67,14 @@ pub struct RobotBodies {
     /// Per chain joint, the longest slide of a prismatic joint within its limits (mm; 0 for a
     /// revolute joint): how much it may lengthen the chain.
     pub travel: Vec<Real>,
+    /// Bodies from this index on are world objects ([`RobotModel::obstacle_pairs`]): fixed in
+    /// the world, checked against links through their pairs, never against the obstacles.
+    pub world_from: usize,
+    /// Pairs from this index on (and pair blocks from [`Self::world_blocks_from`]) are
+    /// link-against-world-object pairs, which keep the obstacle clearance.
+    pub world_pairs_from: usize,
+    /// First pair block of the link-against-world-object pairs.
+    pub world_blocks_from: usize,
 }
 
 /// A ball holding every body of one link, fixed in the link's moving frame.
@@ -158,20 +166,28 @@ impl RobotBodies {
         }
         let mut pairs = Vec::new();
         let mut pair_blocks = Vec::new();
-        if self_collision {
-            for &(a, b) in &robot.self_pairs {
-                let start = pairs.len();
-                for &i in &by_link[a] {
-                    for &j in &by_link[b] {
-                        pairs.push(if bodies[i].frame <= bodies[j].frame { (i, j) } else { (j, i) });
-                    }
-                }
-                if pairs.len() > start {
-                    let inset = robot.links[a].self_inset + robot.links[b].self_inset;
-                    pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
+        let self_checked: &[(usize, usize)] = if self_collision { &robot.self_pairs } else { &[] };
+        let (mut world_pairs_from, mut world_blocks_from) = (0, 0);
+        for (k, &(a, b)) in self_checked.iter().chain(&robot.obstacle_pairs).enumerate() {
+            if k == self_checked.len() {
+                (world_pairs_from, world_blocks_from) = (pairs.len(), pair_blocks.len());
+            }
+            let start = pairs.len();
+            for &i in &by_link[a] {
+                for &j in &by_link[b] {
+                    pairs.push(if bodies[i].frame <= bodies[j].frame { (i, j) } else { (j, i) });
                 }
             }
+            if pairs.len() > start {
+                let inset = robot.links[a].self_inset + robot.links[b].self_inset;
+                pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
+            }
         }
+        if robot.obstacle_pairs.is_empty() {
+            (world_pairs_from, world_blocks_from) = (pairs.len(), pair_blocks.len());
+        }
+        let world_link = robot.obstacle_pairs.iter().map(|p| p.1).min().unwrap_or(usize::MAX);
+        let world_from = bodies.iter().position(|b| b.link >= world_link).unwrap_or(bodies.len());
         let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
         let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
         let travel = robot
@@ -196,7 +212,24 @@ impl RobotBodies {
             group_balls,
             pair_insets,
             pair_blocks,
+            world_from,
+            world_pairs_from,
+            world_blocks_from,
         }
+    }
+
+    /// Keeps `clearance` (mm) between the links and the world objects of their pairs, as from
+    /// every obstacle: their pairs' insets become `-clearance`.
+    pub fn set_world_clearance(&mut self, clearance: Real) {
+        self.pair_insets[self.world_pairs_from..].fill(-clearance);
+        for block in &mut self.pair_blocks[self.world_blocks_from..] {
+            block.inset = -clearance;
+        }
+    }
+
+    /// True when body `i` is a world object (checked through its pairs only).
+    pub fn is_world(&self, i: usize) -> bool {
+        i >= self.world_from
     }
 
     /// Number of planned variables of the chain.
@@ -288,7 +321,7 @@ impl RobotBodies {
                 shape_distance(&pose(&placed[i]), a.shape.as_ref(), &pose(&placed[j]), b.shape.as_ref())
             }
         };
-        d + a.self_inset + b.self_inset
+        d + self.pair_insets[k]
     }
 
     /// Per-body obstacle clearances and per-pair self distances for `q` (rad), mm; `pts` gets
@@ -314,7 +347,11 @@ impl RobotBodies {
         self.place(&frames, &mut placed);
         body_out.clear();
         for (i, p) in placed.iter().enumerate() {
-            let d = self.obstacle_distance(i, p, spheres, solids, clearance, cap).map_or(Real::INFINITY, |(d, _)| d);
+            let d = if self.is_world(i) {
+                Real::INFINITY
+            } else {
+                self.obstacle_distance(i, p, spheres, solids, clearance, cap).map_or(Real::INFINITY, |(d, _)| d)
+            };
             body_out.push(d);
         }
         pair_out.clear();
@@ -336,7 +373,7 @@ impl RobotBodies {
         let mut placed = Vec::with_capacity(self.bodies.len());
         self.place(&frames, &mut placed);
         let mut obstacle: Option<(usize, Real, usize)> = None;
-        for (i, p) in placed.iter().enumerate() {
+        for (i, p) in placed.iter().enumerate().take(self.world_from) {
             if let Some((d, k)) = self.obstacle_distance(i, p, spheres, solids, clearance, cap)
                 && obstacle.is_none_or(|(_, x, _)| d < x)
             {

@@ -149,7 +149,7 @@ impl RobotBodies {
             pts.push(Vector::new(flange.origin.x, flange.origin.y, flange.origin.z));
             body_out.clear();
             body_out.resize(balls.len(), Real::INFINITY);
-            for &(start, end) in &self.groups {
+            for &(start, end) in self.groups.iter().filter(|g| !self.is_world(g.0)) {
                 let group = &balls[start..end];
                 let out = &mut body_out[start..end];
                 for (c, reach, _) in &scene.spheres {
@@ -221,7 +221,7 @@ impl RobotBodies {
                     }
                 }
             }
-            for &(start, end) in &self.groups {
+            for &(start, end) in self.groups.iter().filter(|g| !self.is_world(g.0)) {
                 let group = &balls[start..end];
                 for (c, reach, _) in &scene.spheres {
                     if group.iter().any(|b| dist(b, c) - b[3] - reach <= 0.0) {

@@ -213,7 +213,8 @@ impl CollisionModel {
     /// diameter of its bounding ball), [`Contact`]'s `link` is the link index
     /// ([`Self::link_name`]).
     pub fn from_robot(robot: &RobotModel, spheres: &[Sphere], clearance: Real, self_collision: bool) -> Self {
-        let bodies = RobotBodies::new(robot, self_collision);
+        let mut bodies = RobotBodies::new(robot, self_collision);
+        bodies.set_world_clearance(clearance);
         let capsules =
             bodies.bodies.iter().enumerate().map(|(b, x)| CapsuleSpec { segment: b, length: 2.0 * x.radius }).collect();
         let pair_levels = bodies.pairs.iter().map(|&(i, j)| (bodies.bodies[i].frame, j)).collect();
@@ -287,11 +288,19 @@ impl CollisionModel {
         self
     }
 
-    /// The same model keeping `extra` (mm) more from every obstacle (self pairs unchanged).
+    /// The same model keeping `extra` (mm) more from every obstacle, world objects of the
+    /// allowed-collision matrix included (self pairs unchanged).
     pub fn with_extra_clearance(&self, extra: Real) -> Self {
         let mut out = self.clone();
         out.clearance += extra;
         out.reach.iter_mut().for_each(|r| *r += extra);
+        if let Some(r) = &out.robot
+            && r.world_pairs_from < r.pairs.len()
+        {
+            let mut bodies = RobotBodies::clone(r);
+            bodies.set_world_clearance(out.clearance);
+            out.robot = Some(Arc::new(bodies));
+        }
         if out.fast.is_some() {
             out.fast = Some(Arc::new(FastScene::new(&out.spheres, &out.solids, out.clearance, SOLID_CLEARANCE_CAP)));
         }

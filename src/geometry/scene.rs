@@ -23,8 +23,21 @@ pub struct SceneObstacles {
 /// [`super::obstacle::MAX_OBSTACLE_ID`].
 pub const MAX_SCENE_ID: usize = super::obstacle::MAX_OBSTACLE_ID - 32;
 
-/// Converts `scene` (the request's `planning_scene`, reported as field `field`).
+/// Converts `scene` (the request's `planning_scene`, reported as field `field`) for a robot
+/// without link names (a D-H arm, or no robot): every world object is an obstacle.
 pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles, GeometryError> {
+    from_planning_scene_for(field, scene, &|_| false)
+}
+
+/// Converts `scene` for a robot whose links `is_link` names: a world object that the
+/// allowed-collision matrix lets touch a link (or an attached object) becomes one of
+/// [`super::scene_robot::SceneRobot::world_objects`], checked against the robot's other links
+/// only; every other world object is an obstacle.
+pub fn from_planning_scene_for(
+    field: &str,
+    scene: &Value,
+    is_link: &dyn Fn(&str) -> bool,
+) -> Result<SceneObstacles, GeometryError> {
     let top = scene.as_object().ok_or_else(|| invalid(field, "must be a MoveIt PlanningScene object"))?;
     let mut out = SceneObstacles::default();
     const READ: [&str; 4] = ["world", "robot_state", "allowed_collision_matrix", "link_padding"];
@@ -53,17 +66,15 @@ pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles,
             // Allowed to touch everything: MoveIt never checks it.
             continue;
         }
-        if let Some((a, b)) = out.robot.allowed.iter().find(|(a, b)| *a == id || *b == id) {
-            out.ignored.push(format!(
-                "{field}.allowed_collision_matrix[\"{a}\", \"{b}\"] (world object \"{id}\" is still checked against \
-                 every link; attach it with touch_links instead)"
-            ));
-        }
+        let robot_side = |name: &str| is_link(name) || out.robot.attached.iter().any(|a| a.id == name);
+        let touches_robot = !id.is_empty()
+            && out.robot.allowed.iter().any(|(a, b)| (*a == id && robot_side(b)) || (*b == id && robot_side(a)));
         let base = o.get("pose").map_or(Ok(Pose::default()), |p| pose(&format!("{of}.pose"), p))?;
         let prims = array(&format!("{of}.primitives"), o.get("primitives"))?;
         let prim_poses = poses(&format!("{of}.primitive_poses"), o.get("primitive_poses"), prims.len())?;
         let meshes = array(&format!("{of}.meshes"), o.get("meshes"))?;
         let mesh_poses = poses(&format!("{of}.mesh_poses"), o.get("mesh_poses"), meshes.len())?;
+        let first = out.obstacles.len();
         let single = prims.len() + meshes.len() == 1;
         let name = |what: &str, k: usize| if single { id.clone() } else { format!("{id}/{what}[{k}]") };
         for (k, (p, at)) in prims.iter().zip(&prim_poses).enumerate() {
@@ -77,6 +88,10 @@ pub fn from_planning_scene(field: &str, scene: &Value) -> Result<SceneObstacles,
             let mut obstacle = mesh(&f, m, base.compose(at))?;
             obstacle.id = Some(name("meshes", k));
             out.obstacles.push((f, obstacle));
+        }
+        if touches_robot {
+            let shapes = out.obstacles.drain(first..).map(|(_, o)| o).collect();
+            out.robot.world_objects.push(super::scene_robot::WorldObject { id, shapes, field: of });
         }
     }
     Ok(out)

@@ -16,6 +16,8 @@ pub const MAX_ATTACHED_OBJECTS: usize = 16;
 pub const MAX_ATTACHED_SHAPES: usize = 16;
 /// Most names in the allowed-collision matrix.
 pub const MAX_ACM_NAMES: usize = 1024;
+/// Most joints in `robot_state.joint_state`.
+pub const MAX_JOINT_STATE_NAMES: usize = 512;
 /// Largest link padding (mm).
 pub const MAX_LINK_PADDING_MM: Real = 1000.0;
 
@@ -35,6 +37,18 @@ pub struct AttachedObject {
     pub field: String,
 }
 
+/// A world object that the allowed-collision matrix lets touch some robot link: checked against
+/// every other link as a body fixed in the world (not with the world's obstacles).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorldObject {
+    /// The object's id (its name in the matrix and in contacts).
+    pub id: String,
+    /// Its shapes, posed in the world (mm).
+    pub shapes: Vec<Obstacle>,
+    /// Its JSON path, for errors.
+    pub field: String,
+}
+
 /// What the scene says about the robot.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct SceneRobot {
@@ -46,12 +60,23 @@ pub struct SceneRobot {
     pub allowed_always: Vec<String>,
     /// Padding per link (mm).
     pub padding: Vec<(String, Real)>,
+    /// `robot_state.joint_state` as `(joint name, position in rad or m)`, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joint_values: Vec<(String, Real)>,
+    /// World objects allowed to touch some robot link (moved here from the obstacles).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub world_objects: Vec<WorldObject>,
 }
 
 impl SceneRobot {
     /// True when the scene changes nothing about the robot.
     pub fn is_empty(&self) -> bool {
-        self.attached.is_empty() && self.allowed.is_empty() && self.allowed_always.is_empty() && self.padding.is_empty()
+        self.attached.is_empty()
+            && self.allowed.is_empty()
+            && self.allowed_always.is_empty()
+            && self.padding.is_empty()
+            && self.joint_values.is_empty()
+            && self.world_objects.is_empty()
     }
 
     /// True when `a` and `b` may touch.
@@ -178,6 +203,32 @@ fn matrix(field: &str, v: &Value, out: &mut SceneRobot) -> Result<(), GeometryEr
     Ok(())
 }
 
+/// `robot_state.joint_state`: `name` and `position` (rad, or m for prismatic joints), one
+/// position per name; `velocity`, `effort` and `header` are not used.
+fn joint_state(field: &str, v: Option<&Value>) -> Result<Vec<(String, Real)>, GeometryError> {
+    let Some(state) = v.filter(|s| !s.is_null()) else { return Ok(Vec::new()) };
+    let names = strings(&format!("{field}.name"), state.get("name"))?;
+    if names.len() > MAX_JOINT_STATE_NAMES {
+        return Err(invalid(&format!("{field}.name"), format!("at most {MAX_JOINT_STATE_NAMES} joints")));
+    }
+    let positions = array(&format!("{field}.position"), state.get("position"))?;
+    if positions.len() != names.len() {
+        return Err(invalid(
+            &format!("{field}.position"),
+            format!("needs one position per name: {} names, {} positions", names.len(), positions.len()),
+        ));
+    }
+    let mut out: Vec<(String, Real)> = Vec::with_capacity(names.len());
+    for (k, (name, p)) in names.into_iter().zip(positions).enumerate() {
+        let value = number(&format!("{field}.position[{k}]"), p)?;
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(invalid(&format!("{field}.name[{k}]"), format!("joint \"{name}\" is named twice")));
+        }
+        out.push((name, value));
+    }
+    Ok(out)
+}
+
 /// `link_padding`: `[{link_name, padding}]` (metres).
 fn padding(field: &str, v: Option<&Value>) -> Result<Vec<(String, Real)>, GeometryError> {
     let mut out = Vec::new();
@@ -204,8 +255,13 @@ pub fn scene_robot(field: &str, scene: &Value, ignored: &mut Vec<String>) -> Res
         let sf = format!("{field}.robot_state");
         let s = state.as_object().ok_or_else(|| invalid(&sf, "must be a RobotState object"))?;
         for key in s.keys().filter(|k| k.as_str() != "attached_collision_objects") {
+            // A joint state with names is read; an empty one carries nothing.
+            if key == "joint_state" && s.get(key).and_then(|j| j.get("name")).is_some_and(|n| !n.is_null()) {
+                continue;
+            }
             ignored.push(format!("{sf}.{key}"));
         }
+        out.joint_values = joint_state(&format!("{sf}.joint_state"), s.get("joint_state"))?;
         let list = array(&format!("{sf}.attached_collision_objects"), s.get("attached_collision_objects"))?;
         if list.len() > MAX_ATTACHED_OBJECTS {
             return Err(invalid(

@@ -3,10 +3,11 @@
 //! (the paper's fast path) and other solids.
 
 use super::PlanError;
-use crate::geometry::scene::from_planning_scene;
+use crate::geometry::scene::from_planning_scene_for;
 use crate::geometry::scene_robot::SceneRobot;
 use crate::geometry::solids::Split;
 use crate::geometry::{GeometryError, Obstacle, Solids, Sphere};
+use crate::kinematics::PlanRobot;
 use crate::limits::{MAX_COORDINATE_MM, MAX_OBSTACLES, MAX_TRIANGLES};
 use crate::math::Real;
 
@@ -33,19 +34,31 @@ pub struct World {
 
 /// Resolves `obstacles` (named `obstacles[i]`) followed by `planning_scene`'s objects.
 pub fn resolve(obstacles: &[Obstacle], planning_scene: Option<&serde_json::Value>) -> Result<World, PlanError> {
+    resolve_for(obstacles, planning_scene, None)
+}
+
+/// As [`resolve`], for `robot`: the scene's world objects that the allowed-collision matrix
+/// lets touch one of its links go to the scene's robot part instead of the obstacles.
+pub fn resolve_for(
+    obstacles: &[Obstacle],
+    planning_scene: Option<&serde_json::Value>,
+    robot: Option<&PlanRobot>,
+) -> Result<World, PlanError> {
     let mut all: Vec<(String, Obstacle)> =
         obstacles.iter().enumerate().map(|(i, o)| (format!("obstacles[{i}]"), o.clone())).collect();
-    let (mut ignored, mut robot) = (Vec::new(), SceneRobot::default());
+    let (mut ignored, mut robot_part) = (Vec::new(), SceneRobot::default());
     if let Some(scene) = planning_scene {
-        let converted = from_planning_scene("planning_scene", scene)?;
+        let is_link = |name: &str| robot.is_some_and(|r| r.model().link_index(name).is_some());
+        let converted = from_planning_scene_for("planning_scene", scene, &is_link)?;
         all.extend(converted.obstacles);
         ignored = converted.ignored;
-        robot = converted.robot;
+        robot_part = converted.robot;
     }
-    if all.len() > MAX_OBSTACLES {
+    let moved: usize = robot_part.world_objects.iter().map(|o| o.shapes.len()).sum();
+    if all.len() + moved > MAX_OBSTACLES {
         return Err(PlanError::invalid(
             if obstacles.len() > MAX_OBSTACLES { "obstacles" } else { "planning_scene" },
-            format!("at most {MAX_OBSTACLES} obstacles in all, got {}", all.len()),
+            format!("at most {MAX_OBSTACLES} obstacles in all, got {}", all.len() + moved),
         ));
     }
     let triangles: usize = all.iter().map(|(_, o)| o.triangle_count()).sum();
@@ -56,7 +69,7 @@ pub fn resolve(obstacles: &[Obstacle], planning_scene: Option<&serde_json::Value
         ));
     }
     let split = Split::build(&all, MAX_COORDINATE_MM)?;
-    Ok(World { spheres: split.spheres, solids: split.solids, ignored, robot })
+    Ok(World { spheres: split.spheres, solids: split.solids, ignored, robot: robot_part })
 }
 
 impl World {

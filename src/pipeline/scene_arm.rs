@@ -45,6 +45,9 @@ pub fn apply_scene(
     if !scene.allowed.is_empty() || !scene.allowed_always.is_empty() {
         ignored.push("planning_scene.allowed_collision_matrix (a D-H arm's link pairs are fixed)".to_owned());
     }
+    if !scene.joint_values.is_empty() {
+        ignored.push("planning_scene.robot_state.joint_state (a D-H arm has no joint off its chain)".to_owned());
+    }
     if !scene.padding.is_empty() {
         ignored.push("planning_scene.link_padding (a D-H arm's capsules have their own link_radius)".to_owned());
     }

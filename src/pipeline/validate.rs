@@ -191,7 +191,7 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         .clone()
         .or_else(|| scenario.map(|s| s.obstacles.iter().copied().map(Obstacle::from).collect()))
         .unwrap_or_default();
-    let mut world = super::obstacles::resolve(&obstacles, request.planning_scene.as_ref())?;
+    let mut world = super::obstacles::resolve_for(&obstacles, request.planning_scene.as_ref(), robot.as_ref())?;
     let (arm, robot) = super::scene_arm::apply_scene(arm, robot, &world.robot, &mut world.ignored)?;
     let clearance = request.clearance;
     if !clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&clearance) {

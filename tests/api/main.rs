@@ -17,6 +17,7 @@ mod load;
 mod mbm;
 mod openapi;
 mod robot_upload;
+mod robots_bad_input;
 mod runtime;
 mod shutdown;
 mod socket;

@@ -12,6 +12,8 @@ mod lin;
 mod narrow;
 mod pick_place;
 mod point;
+mod scene_joint_state;
+mod scene_world_acm;
 mod segments;
 mod timing;
 mod tool_shapes;

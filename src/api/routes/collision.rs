@@ -20,7 +20,7 @@ use crate::kinematics::{ArmInput, ArmSpec, PlanRobot};
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::Real;
 use crate::pipeline::PlanError;
-use crate::pipeline::obstacles::{World, resolve};
+use crate::pipeline::obstacles::{World, resolve_for};
 
 /// Most configurations one request may check.
 pub const MAX_CONFIGURATIONS: usize = 10_000;
@@ -143,7 +143,8 @@ pub fn prepare(request: CollisionRequest) -> Result<Prepared, PlanError> {
     if !request.clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&request.clearance) {
         return Err(PlanError::invalid("clearance", format!("must be between 0 and {MAX_COORDINATE_MM} mm")));
     }
-    let mut world = resolve(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref())?;
+    let mut world =
+        resolve_for(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref(), robot.as_ref())?;
     let (arm, robot) = crate::pipeline::scene_arm::apply_scene(arm, robot, &world.robot, &mut world.ignored)?;
     let model = match &robot {
         Some(r) => CollisionModel::from_robot(r.model(), &world.spheres, request.clearance, true),

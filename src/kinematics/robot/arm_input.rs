@@ -85,6 +85,25 @@ impl UrdfArm {
             max_acceleration: self.max_acceleration.as_deref(),
             max_jerk: self.max_jerk.as_deref(),
             convex_parts: self.convex_parts,
+            ..UrdfInput::default()
+        })
+    }
+
+    /// The model with the joints off the chain at `held` (a scene's `robot_state.joint_state`:
+    /// names and positions in rad or m), reusing the link shapes of `built` (this input's
+    /// model).
+    pub fn build_held(&self, held: &[(String, Real)], built: &RobotModel) -> Result<RobotModel, KinematicsError> {
+        build(&UrdfInput {
+            urdf: &self.urdf,
+            srdf: self.srdf.as_deref(),
+            group: self.group.as_deref(),
+            tip_link: self.tip_link.as_deref(),
+            max_acceleration: self.max_acceleration.as_deref(),
+            max_jerk: self.max_jerk.as_deref(),
+            convex_parts: self.convex_parts,
+            held,
+            shapes_of: Some(built),
+            ..UrdfInput::default()
         })
     }
 }

@@ -110,6 +110,7 @@ impl RobotModel {
             max_jerk: None,
             links,
             self_pairs,
+            obstacle_pairs: Vec::new(),
             named_poses: Vec::new(),
         }
     }

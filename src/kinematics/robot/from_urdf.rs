@@ -60,6 +60,51 @@ pub struct UrdfInput<'a> {
     /// Convex parts per mesh: 1 (or none) for its convex hull, up to [`MAX_CONVEX_PARTS`] for a
     /// VHACD decomposition.
     pub convex_parts: Option<usize>,
+    /// Positions (rad, or m for prismatic joints) of joints off the chain, by name (a scene's
+    /// `robot_state.joint_state`); joints not named are held at 0.
+    pub held: &'a [(String, Real)],
+    /// A model built from the same input without `held`, whose link shapes are reused (meshes
+    /// are then not read again).
+    pub shapes_of: Option<&'a RobotModel>,
+}
+
+/// The field of `robot_state.joint_state` position `k` in a request.
+fn joint_state_field(k: usize) -> String {
+    format!("planning_scene.robot_state.joint_state.position[{k}]")
+}
+
+/// Per URDF joint, the position given in `held` for a joint off the chain (rad or m), checked
+/// against its limits. Planned joints are skipped (the start is the request's `start`), as
+/// are mimic joints (they follow their master, as in MoveIt), names the URDF does not have and
+/// joints that do not move (fixed, floating, planar).
+fn held_positions(u: &Urdf, held: &[(String, Real)], planned: &[usize]) -> Result<Vec<Option<Real>>, KinematicsError> {
+    let mut out = vec![None; u.joints.len()];
+    for (k, (name, value)) in held.iter().enumerate() {
+        // Scene files are often written for a fuller model of the robot than the URDF given (the
+        // MotionBenchMaker's name wheels and fingers that their URDFs leave out or fix).
+        let Some(j) = u.joints.iter().position(|joint| &joint.name == name) else { continue };
+        let joint = &u.joints[j];
+        if !joint.kind.moves() || planned.contains(&j) || joint.mimic.is_some() {
+            continue;
+        }
+        if joint.kind != JointKind::Continuous {
+            let (limit, _) = joint_limit(u, j)?;
+            if !(limit.min - 1e-9..=limit.max + 1e-9).contains(value) {
+                return Err(KinematicsError::field(
+                    joint_state_field(k),
+                    format!(
+                        "joint \"{name}\" ({}) = {value} is outside its limits [{}, {}] {}",
+                        joint.kind.word(),
+                        limit.min,
+                        limit.max,
+                        if joint.kind == JointKind::Prismatic { "m" } else { "rad" }
+                    ),
+                ));
+            }
+        }
+        out[j] = Some(*value);
+    }
+    Ok(out)
 }
 
 fn field(f: &str, message: impl Into<String>) -> KinematicsError {
@@ -122,18 +167,19 @@ fn motion(kind: JointKind) -> JointMotion {
     if kind == JointKind::Prismatic { JointMotion::Prismatic } else { JointMotion::Revolute }
 }
 
-/// Position (rad or m) of a joint that is not planned: 0, or its mimic offset when its master
-/// is not planned either (the master then sits at 0, ROS's default).
-fn held_value(u: &Urdf, j: usize, planned: &[usize]) -> Option<Real> {
+/// Position (rad or m) of a joint that is not planned: its `held` value (0 when not given), or
+/// for a mimic of a master that is not planned either, the master's held value through the
+/// mimic (`multiplier · master + offset`).
+fn held_value(u: &Urdf, j: usize, planned: &[usize], held: &[Option<Real>]) -> Option<Real> {
     match u.joints[j].mimic {
         Some(m) if planned.contains(&m.master) => None,
-        Some(m) => Some(m.offset),
-        None => Some(0.0),
+        Some(m) => Some(m.multiplier * held[m.master].unwrap_or(0.0) + m.offset),
+        None => Some(held[j].unwrap_or(0.0)),
     }
 }
 
 /// The frame after joint `j` held at `v`, from `f` (its origin included).
-fn held(u: &Urdf, j: usize, f: &Frame, v: Real) -> Frame {
+fn held_frame(u: &Urdf, j: usize, f: &Frame, v: Real) -> Frame {
     let joint = &u.joints[j];
     if !joint.kind.moves() {
         return f.then(&joint.origin);
@@ -144,7 +190,12 @@ fn held(u: &Urdf, j: usize, f: &Frame, v: Real) -> Frame {
 /// Builds the chain to `tip`: the planned joints move (one variable each, root first), mimic
 /// joints of planned masters follow them, every other joint is held (fixed at 0 or its mimic
 /// offset). Returns the chain and, per chain joint, its URDF joint.
-fn chain(u: &Urdf, tip: usize, planned: &[usize]) -> Result<(KinematicChain, Vec<usize>), KinematicsError> {
+fn chain(
+    u: &Urdf,
+    tip: usize,
+    planned: &[usize],
+    held: &[Option<Real>],
+) -> Result<(KinematicChain, Vec<usize>), KinematicsError> {
     let path = u.path_to(tip);
     if let Some(&j) = planned.iter().find(|j| !path.contains(j)) {
         return Err(field(
@@ -180,7 +231,7 @@ fn chain(u: &Urdf, tip: usize, planned: &[usize]) -> Result<(KinematicChain, Vec
                 offset: m.offset,
             }),
             (None, None) => {
-                acc = held(u, j, &acc, held_value(u, j, planned).unwrap_or(0.0));
+                acc = held_frame(u, j, &acc, held_value(u, j, planned, held).unwrap_or(0.0));
                 continue;
             }
         }
@@ -210,7 +261,7 @@ fn chain(u: &Urdf, tip: usize, planned: &[usize]) -> Result<(KinematicChain, Vec
 
 /// Every link's moving frame and offset: along its root path, chain joints move, others are
 /// held at their value.
-fn place_links(u: &Urdf, chain_ids: &[usize], planned: &[usize]) -> Vec<(usize, Frame)> {
+fn place_links(u: &Urdf, chain_ids: &[usize], planned: &[usize], held: &[Option<Real>]) -> Vec<(usize, Frame)> {
     (0..u.links.len())
         .map(|l| {
             let (mut frame, mut acc) = (0, Frame::identity());
@@ -219,7 +270,7 @@ fn place_links(u: &Urdf, chain_ids: &[usize], planned: &[usize]) -> Vec<(usize, 
                     frame = k + 1;
                     acc = Frame::identity();
                 } else {
-                    acc = held(u, j, &acc, held_value(u, j, planned).unwrap_or(0.0));
+                    acc = held_frame(u, j, &acc, held_value(u, j, planned, held).unwrap_or(0.0));
                 }
             }
             (frame, acc)
@@ -394,7 +445,8 @@ pub fn build(input: &UrdfInput<'_>) -> Result<RobotModel, KinematicsError> {
     let u = urdf::parse(input.urdf)?;
     let s = input.srdf.map(srdf::parse).transpose()?;
     let (tip, planned) = chain_plan(&u, s.as_ref(), input)?;
-    let (chain, ids) = chain(&u, tip, &planned)?;
+    let held = held_positions(&u, input.held, &planned)?;
+    let (chain, ids) = chain(&u, tip, &planned, &held)?;
     let n = chain.dof();
     let mut joint_limits = Vec::with_capacity(n);
     let mut max_velocity = Vec::with_capacity(n);
@@ -410,11 +462,14 @@ pub fn build(input: &UrdfInput<'_>) -> Result<RobotModel, KinematicsError> {
         .collect();
     let max_acceleration = per_joint("max_acceleration", input.max_acceleration, n)?.unwrap_or(default_acceleration);
     let max_jerk = per_joint("max_jerk", input.max_jerk, n)?;
-    let placed = place_links(&u, &ids, &planned);
+    let placed = place_links(&u, &ids, &planned, &held);
     let mut counts = (0, 0);
     let mut links = Vec::with_capacity(u.links.len());
     for (l, (frame, offset)) in placed.into_iter().enumerate() {
-        let shapes = link_shapes(&u, l, input, &mut counts)?;
+        let shapes = match input.shapes_of.and_then(|m| m.links.get(l)) {
+            Some(built) => built.shapes.clone(),
+            None => link_shapes(&u, l, input, &mut counts)?,
+        };
         links.push(RobotLink { name: u.links[l].name.clone(), frame, offset, shapes, self_inset: 0.0 });
     }
     let has_shapes: Vec<bool> = links.iter().map(|l| !l.shapes.is_empty()).collect();
@@ -429,6 +484,7 @@ pub fn build(input: &UrdfInput<'_>) -> Result<RobotModel, KinematicsError> {
         max_jerk,
         links,
         self_pairs,
+        obstacle_pairs: Vec::new(),
         named_poses,
     })
 }

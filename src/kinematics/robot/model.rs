@@ -63,6 +63,10 @@ pub struct RobotModel {
     pub links: Vec<RobotLink>,
     /// Link index pairs checked for self-collision.
     pub self_pairs: Vec<(usize, usize)>,
+    /// Link index pairs `(robot link, world object)` checked as obstacle contacts (with the
+    /// request's clearance, with or without self-collision): the world objects that the
+    /// allowed-collision matrix lets touch some links, against every other link.
+    pub obstacle_pairs: Vec<(usize, usize)>,
     /// Named joint vectors (an SRDF's `group_state`s), usable as `start`/`goal` by name.
     pub named_poses: Vec<(String, Vec<Real>)>,
 }

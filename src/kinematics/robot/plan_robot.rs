@@ -64,12 +64,19 @@ impl PlanRobot {
         Ok(Self { input, scene: None, model })
     }
 
-    /// The same robot with the scene's robot part applied ([`super::scene::apply`]).
+    /// The same robot with the scene's robot part applied: the joints off the chain at the
+    /// scene's `robot_state.joint_state`, then [`super::scene::apply`].
     pub fn with_scene(self, scene: &SceneRobot) -> Result<Self, KinematicsError> {
         if scene.is_empty() {
             return Ok(self);
         }
-        let model = Arc::new(super::scene::apply(&self.model, scene)?);
+        // A joint at 0 is held as when it is not named: a state of zeros changes nothing.
+        let model = if scene.joint_values.iter().all(|(_, v)| *v == 0.0) {
+            Arc::new(super::scene::apply(&self.model, scene)?)
+        } else {
+            let held = self.input.build_held(&scene.joint_values, &self.model)?;
+            Arc::new(super::scene::apply(&held, scene)?)
+        };
         Ok(Self { input: self.input, scene: Some(scene.clone()), model })
     }
 

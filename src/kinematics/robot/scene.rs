@@ -3,7 +3,9 @@
 //! get a larger radius, boxes, cylinders and convex hulls a rounded border), each attached
 //! object becomes a link on its link's moving frame (so its motion bound is its link's), and
 //! the checked pairs drop those the allowed-collision matrix allows. An attached object is
-//! checked against every other link except its own link and its `touch_links`.
+//! checked against every other link except its own link and its `touch_links`. A world object
+//! the matrix lets touch some links becomes a link fixed in the world, checked as an obstacle
+//! against every link the matrix does not let it touch ([`RobotModel::obstacle_pairs`]).
 
 use parry3d_f64::shape::SharedShape;
 
@@ -113,6 +115,41 @@ pub fn apply(model: &RobotModel, scene: &SceneRobot) -> Result<RobotModel, Kinem
             }
             robot.self_pairs.push((j, n));
         }
+    }
+    for object in &scene.world_objects {
+        if robot.link_index(&object.id).is_some() {
+            return Err(KinematicsError::field(
+                format!("{}.id", object.field),
+                format!(
+                    "\"{}\" is also a link or an attached object; the allowed-collision matrix names each once",
+                    object.id
+                ),
+            ));
+        }
+        let shapes = object_shapes(&object.field, &object.shapes)?;
+        let n = robot.links.len();
+        let pairs: Vec<(usize, usize)> = (0..n)
+            .filter(|&j| {
+                let other = &robot.links[j];
+                let world = scene.world_objects.iter().any(|w| w.id == other.name);
+                !other.shapes.is_empty() && !world && !scene.allows(&object.id, &other.name)
+            })
+            .map(|j| (j, n))
+            .collect();
+        // Allowed to touch every link: nothing to check.
+        if pairs.is_empty() {
+            continue;
+        }
+        // Fixed in the world (frame 0), so its motion bound against a link is the link's. World
+        // objects are the last links.
+        robot.links.push(RobotLink {
+            name: object.id.clone(),
+            frame: 0,
+            offset: super::frame::Frame::identity(),
+            shapes,
+            self_inset: 0.0,
+        });
+        robot.obstacle_pairs.extend(pairs);
     }
     Ok(robot)
 }

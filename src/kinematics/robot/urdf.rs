@@ -20,6 +20,11 @@ pub const MAX_LINK_NAME: usize = 128;
 /// Largest `<limit velocity>` of a movable joint (rad/s), as for a D-H arm's `max_velocity`.
 pub const MAX_JOINT_VELOCITY: Real = 1.0e6;
 
+/// Smallest `<mesh scale>` factor on an axis (absolute value; a mesh in µm is 1e-6).
+pub const MIN_MESH_SCALE: Real = 1e-6;
+/// Largest `<mesh scale>` factor on an axis (absolute value).
+pub const MAX_MESH_SCALE: Real = 1e3;
+
 /// Millimetres per metre.
 const MM: Real = 1000.0;
 
@@ -234,8 +239,12 @@ fn geometry(node: Node<'_, '_>, what: &str) -> Result<UrdfGeometry, KinematicsEr
         "mesh" => {
             let filename = shape.attribute("filename").ok_or_else(|| err(format!("{what}: filename is missing")))?;
             let scale = shape.attribute("scale").map_or(Ok([1.0; 3]), |t| triple(t, &format!("{what} scale")))?;
-            if scale.contains(&0.0) {
-                return Err(err(format!("{what}: scale must not be zero")));
+            if let Some(s) = scale.iter().find(|s| !(MIN_MESH_SCALE..=MAX_MESH_SCALE).contains(&s.abs())) {
+                return Err(err(format!(
+                    "{what} (\"{filename}\"): scale {s} is outside ±[{MIN_MESH_SCALE}, {MAX_MESH_SCALE}] on an axis; \
+                     urdfdom reads any number, but a zero scale flattens the mesh (no volume to collide with) and \
+                     a scale this large makes kilometre-sized links: give the factor from the mesh's unit to metres"
+                )));
             }
             Ok(UrdfGeometry::Mesh { filename: filename.to_owned(), scale })
         }
@@ -258,11 +267,13 @@ fn kind(text: &str, joint: &str) -> Result<JointKind, KinematicsError> {
 fn link_ref(node: Node<'_, '_>, tag: &str, joint: &str, links: &[UrdfLink]) -> Result<usize, KinematicsError> {
     let name = child(node, tag)
         .and_then(|n| n.attribute("link"))
-        .ok_or_else(|| err(format!("joint \"{joint}\": <{tag} link> is missing")))?;
-    links
-        .iter()
-        .position(|l| l.name == name)
-        .ok_or_else(|| err(format!("joint \"{joint}\": {tag} link \"{name}\" does not exist")))
+        .ok_or_else(|| err(format!("joint \"{joint}\": <{tag} link> is missing (urdfdom refuses such a joint)")))?;
+    links.iter().position(|l| l.name == name).ok_or_else(|| {
+        err(format!(
+            "joint \"{joint}\": {tag} link \"{name}\" does not exist (urdfdom refuses a joint whose {tag} link \
+                 is not a <link> of the robot)"
+        ))
+    })
 }
 
 /// A `<limit lower|upper>`: finite, as MoveIt needs to sample within it.
@@ -474,7 +485,7 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
         }
     }
     if links.is_empty() {
-        return Err(err("the robot has no <link>"));
+        return Err(err("the robot has no <link> (urdfdom refuses a URDF without links: there is nothing to move)"));
     }
     let mut joints: Vec<UrdfJoint> = Vec::new();
     let mut parent_joint = vec![None; links.len()];
@@ -503,14 +514,35 @@ pub fn parse(text: &str) -> Result<Urdf, KinematicsError> {
     let root = match roots.as_slice() {
         [r] => *r,
         [] => {
-            return Err(err(
-                "kinematic loop: every link has a parent joint, so there is no root link (urdfdom refuses a \
-                 URDF without one root: a URDF is a tree)",
-            ));
+            // Every link has one parent: following parents from any link returns to a link seen.
+            let mut seen = vec![0usize];
+            while let Some(j) = parent_joint[seen[seen.len() - 1]] {
+                let parent = joints[j].parent;
+                if let Some(k) = seen.iter().position(|&l| l == parent) {
+                    seen.drain(..k);
+                    break;
+                }
+                seen.push(parent);
+            }
+            let names: Vec<String> = seen
+                .iter()
+                .filter_map(|&l| {
+                    parent_joint[l].map(|j| format!("joint \"{}\" (child \"{}\")", joints[j].name, links[l].name))
+                })
+                .collect();
+            return Err(err(format!(
+                "kinematic loop through {}: every link has a parent joint, so there is no root link (urdfdom \
+                 refuses a URDF without one root: a URDF is a tree)",
+                names.join(", ")
+            )));
         }
         many => {
             let names: Vec<&str> = many.iter().map(|&i| links[i].name.as_str()).collect();
-            return Err(err(format!("more than one root link (not joined to the tree): {}", names.join(", "))));
+            return Err(err(format!(
+                "more than one root link (not joined to the tree): {} (urdfdom refuses two roots: join each to the \
+                 tree with a joint, a fixed one if it does not move)",
+                names.join(", ")
+            )));
         }
     };
     // With one parent per link and one root, a link that cannot reach the root lies on a loop.
