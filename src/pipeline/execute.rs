@@ -43,7 +43,7 @@ fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> 
         result.warnings.push(super::Warning {
             code: "PLANNING_SCENE_FIELDS_IGNORED".into(),
             message: format!(
-                "Eyrie reads world.collision_objects, robot_state.attached_collision_objects, allowed_collision_matrix and link_padding of a planning scene; ignored: {}",
+                "Eyrie reads world.collision_objects, robot_state.joint_state, robot_state.attached_collision_objects, allowed_collision_matrix and link_padding of a planning scene; ignored: {}",
                 valid.scene_ignored.join(", ")
             ),
             details: serde_json::json!({ "ignored": valid.scene_ignored }),

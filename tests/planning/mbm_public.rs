@@ -278,11 +278,12 @@ fn the_mbm_panda_is_solved_collision_free_from_its_spheres_and_its_meshes() {
     );
     let (meshes, _, _) = run_shared(&dir, "panda.urdf", None, "panda.srdf", "panda_arm", &families);
     eprintln!(
-        "panda meshes (hulls): {} of {} valid solved ({:.1} %), median {:?} ms",
+        "panda meshes (hulls): {} of {} valid solved ({:.1} %), median {:?} ms, mean path length {:?} rad",
         meshes.solved,
         meshes.valid,
         100.0 * meshes.solved as f64 / meshes.valid.max(1) as f64,
-        meshes.median_ms
+        meshes.median_ms,
+        meshes.mean_path_length
     );
     // The hulls are coarser than the spheres: the rate is reported, the problems must load.
     assert!(meshes.problems == 200, "{} problems", meshes.problems);
@@ -316,7 +317,8 @@ fn the_mbm_fetch_plans_its_prismatic_torso_within_its_speed_and_limits() {
         moved = moved.max((p.goal[0] - p.start[0]).abs());
     }
     eprintln!(
-        "fetch arm_with_torso: {} of {} valid solved, median {:?} ms, largest torso move {moved:.3} m",
-        overall.solved, overall.valid, overall.median_ms
+        "fetch arm_with_torso: {} of {} valid solved, median {:?} ms, mean path length {:?}, largest torso move \
+         {moved:.3} m",
+        overall.solved, overall.valid, overall.median_ms, overall.mean_path_length
     );
 }
