@@ -1,6 +1,7 @@
 //! The pipeline: plan request JSON → validated problem → optimiser → path → joint trajectory →
 //! plan result. The only module that knows every stage.
 
+pub mod answer_form;
 pub mod arm;
 pub mod drawing;
 pub mod error;
@@ -20,9 +21,10 @@ pub mod validate;
 pub mod validated;
 
 pub use crate::vocabulary::{Endpoint, Mode, Warning};
+pub use answer_form::apply_trajectory_form;
 pub use error::PlanError;
 pub use execute::{execute, execute_spec};
 pub use limits::JointRateLimits;
-pub use request::{Bounds, Motion, PlanRequest, Segment};
+pub use request::{Bounds, Motion, PlanRequest, Segment, TrajectoryForm};
 pub use result::{PathReport, PlanResult, SegmentReport};
 pub use spec::PlanSpec;

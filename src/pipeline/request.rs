@@ -21,6 +21,28 @@ pub enum Motion {
     Lin,
 }
 
+/// What the answer carries of the trajectory. The plan, its verification and a job's exports
+/// always use every sample; this only shapes the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TrajectoryForm {
+    /// Every sample, `dt` apart (the default).
+    #[default]
+    Samples,
+    /// The samples nearest the joint path's waypoints, the first and last sample, and each
+    /// segment's start and end: the same values as in `samples` at those instants.
+    Waypoints,
+    /// No trajectory and no tool path; the path, the convergence curve and the timing stay.
+    None,
+}
+
+impl TrajectoryForm {
+    /// True for the default, [`TrajectoryForm::Samples`].
+    pub fn is_samples(&self) -> bool {
+        *self == Self::Samples
+    }
+}
+
 /// An axis-aligned search box for the waypoints (mm).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -127,6 +149,10 @@ pub struct PlanRequest {
     /// exactly one of the two); 1 to 64 segments, planned in arm mode.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub segments: Option<Vec<Segment>>,
+    /// What the answer carries of the trajectory: `samples` (default, every sample),
+    /// `waypoints` (the samples at the path's waypoints and segment ends) or `none`.
+    #[serde(default, skip_serializing_if = "TrajectoryForm::is_samples")]
+    pub trajectory: TrajectoryForm,
 }
 
 /// One segment of a sequence: a goal, how to move there, and whether to stop at it.
@@ -193,6 +219,7 @@ impl Default for PlanRequest {
             motion: Motion::Ptp,
             max_tool_speed: None,
             segments: None,
+            trajectory: TrajectoryForm::Samples,
         }
     }
 }

@@ -40,12 +40,12 @@ impl Quantity {
 
     /// The value of joint `j` at sample `i` (the jerk: the forward difference to sample `i + 1`,
     /// NaN at the last sample).
-    fn value(self, points: &[crate::motion::TrajectoryPoint], i: usize, j: usize) -> f64 {
+    fn value(self, points: &crate::motion::trajectory::Samples, i: usize, j: usize) -> f64 {
         let Some(p) = points.get(i) else { return f64::NAN };
         let v = match self {
-            Quantity::Position => &p.positions,
-            Quantity::Velocity => &p.velocities,
-            Quantity::Acceleration => &p.accelerations,
+            Quantity::Position => p.positions,
+            Quantity::Velocity => p.velocities,
+            Quantity::Acceleration => p.accelerations,
             Quantity::Jerk => {
                 let Some(next) = points.get(i + 1) else { return f64::NAN };
                 let (a0, a1) = (p.accelerations.get(j), next.accelerations.get(j));
@@ -143,7 +143,7 @@ where
     let values = samples.iter().flat_map(|&i| (0..n).map(move |j| q.value(all, i, j))).filter(|v| v.is_finite());
     let bounds = limits.iter().flatten().flat_map(|&(lo, hi)| [lo, hi]);
     let (y0, y1) = style::padded_range(values.chain(bounds), 0.06).unwrap_or((-1.0, 1.0));
-    let t_end = samples.last().map_or(1.0, |&i| all[i].time_from_start).max(1e-6);
+    let t_end = samples.last().and_then(|&i| all.get(i)).map_or(1.0, |p| p.time_from_start).max(1e-6);
     let mut chart = ChartBuilder::on(panel)
         .margin(14)
         .x_label_area_size(50)
@@ -170,7 +170,10 @@ where
     }
     for j in 0..n {
         let color = style::color(j);
-        let pts = samples.iter().map(|&i| (all[i].time_from_start, q.value(all, i, j))).filter(|p| p.1.is_finite());
+        let pts = samples
+            .iter()
+            .filter_map(|&i| Some((all.get(i)?.time_from_start, q.value(all, i, j))))
+            .filter(|p| p.1.is_finite());
         chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?;
     }
     Ok(shared)

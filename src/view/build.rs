@@ -187,9 +187,11 @@ fn plan_scene(job: &JobView, spec: &PlanSpec) -> Scene {
     let samples = trajectory.map_or(0, |t| t.points.len());
     let picked = even_indices(samples, MAX_SCENE_FRAMES);
     let mut frames: Vec<SceneFrame> = match (g, trajectory) {
-        (Some(g), Some(t)) => {
-            picked.iter().map(|&i| frame_at(g, i, t.points[i].time_from_start, &t.points[i].positions)).collect()
-        }
+        (Some(g), Some(t)) => picked
+            .iter()
+            .filter_map(|&i| Some((i, t.points.get(i)?)))
+            .map(|(i, p)| frame_at(g, i, p.time_from_start, p.positions))
+            .collect(),
         _ => Vec::new(),
     };
     if frames.is_empty()

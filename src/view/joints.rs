@@ -32,19 +32,22 @@ pub fn series(
     let peak = |f: &dyn Fn(usize, usize) -> Real| {
         (0..dof).map(|j| (0..p.len()).map(|i| f(i, j).abs()).fold(0.0, Real::max)).collect::<Vec<_>>()
     };
+    let at_sample = |i: usize, values: &dyn Fn(crate::motion::trajectory::Sample<'_>) -> Option<Real>| {
+        p.get(i).and_then(values).unwrap_or(0.0)
+    };
     JointSeries {
         names: trajectory.joint_names.clone(),
-        position: at(&|i| p[i].positions.clone()),
-        velocity: at(&|i| p[i].velocities.clone()),
-        acceleration: at(&|i| p[i].accelerations.clone()),
+        position: at(&|i| p.get(i).map(|s| s.positions.to_vec()).unwrap_or_default()),
+        velocity: at(&|i| p.get(i).map(|s| s.velocities.to_vec()).unwrap_or_default()),
+        acceleration: at(&|i| p.get(i).map(|s| s.accelerations.to_vec()).unwrap_or_default()),
         jerk: at(&|i| (0..dof).map(|j| jerk(trajectory, i, j)).collect()),
         position_limits: arm.joint_limits.iter().take(dof).copied().collect(),
         max_velocity: arm.max_velocity.iter().take(dof).map(|v| v * scaling.0).collect(),
         max_acceleration: arm.max_acceleration.iter().take(dof).map(|a| a * scaling.1).collect(),
         max_jerk: jerk_limit.map(<[Real]>::to_vec),
         peaks: JointPeaks {
-            velocity: peak(&|i, j| p[i].velocities[j]),
-            acceleration: peak(&|i, j| p[i].accelerations[j]),
+            velocity: peak(&|i, j| at_sample(i, &|s| s.velocities.get(j).copied())),
+            acceleration: peak(&|i, j| at_sample(i, &|s| s.accelerations.get(j).copied())),
             jerk: peak(&|i, j| jerk(trajectory, i, j)),
         },
     }

@@ -20,4 +20,5 @@ mod robot_upload;
 mod runtime;
 mod shutdown;
 mod socket;
+mod trajectory_forms;
 mod viewer;

@@ -72,7 +72,7 @@ fn all_eight_arm_scenarios_are_solved_collision_free_within_limits() {
         let result = execute(&request, &mut RunControl::none()).unwrap_or_else(|e| panic!("{}: {e}", s.name));
         let traj = result.trajectory.as_ref().unwrap_or_else(|| panic!("{}: no trajectory", s.name));
         let (start, goal) = (s.start.joints.as_ref().expect("joints"), s.goal.joints.as_ref().expect("joints"));
-        let first = &traj.points[0];
+        let first = &traj.points.first().expect("points").to_point();
         let last = traj.points.last().expect("points");
         for (got, want) in [(&first.positions, start), (&last.positions, goal)] {
             let err = got.iter().zip(want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
@@ -90,7 +90,7 @@ fn all_eight_arm_scenarios_are_solved_collision_free_within_limits() {
             }
         }
         // Velocity continuity: successive velocities differ by at most a_max · Δt.
-        for w in traj.points.windows(2) {
+        for w in traj.points.to_points().windows(2) {
             let dt = w[1].time_from_start - w[0].time_from_start;
             assert!(dt > 0.0, "{}: time must increase", s.name);
             for j in 0..6 {
@@ -100,7 +100,7 @@ fn all_eight_arm_scenarios_are_solved_collision_free_within_limits() {
         }
         // Collision: sub-sample every pair of samples so the tool moves ≤ 5 mm between checks.
         let mut worst = f64::INFINITY;
-        for w in traj.points.windows(2) {
+        for w in traj.points.to_points().windows(2) {
             let (a, b) = (&w[0].positions, &w[1].positions);
             let tool = |q: &[f64]| *skeleton(&arm, q).last().expect("tool");
             let chord = norm(sub(tool(b), tool(a)));

@@ -46,7 +46,7 @@ struct Limits<'a> {
 /// Sample times, limits by finite differences and by the reported values, rest at both ends and
 /// the endpoints (see the module doc).
 fn assert_controller_ready(name: &str, traj: &Trajectory, dt: f64, lim: &Limits, start: &[f64], goal: &[f64]) {
-    let p = &traj.points;
+    let p = &traj.points.to_points();
     assert!(p.len() >= 2, "{name}: {} samples", p.len());
     let tol = |x: f64| x * (1.0 + 1e-9) + 1e-9;
     for (k, pt) in p.iter().enumerate() {

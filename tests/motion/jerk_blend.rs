@@ -32,7 +32,7 @@ fn assert_blended(
     (v, a, j): (&[f64], &[f64], &[f64]),
     (start, goal): (&[f64], &[f64]),
 ) -> usize {
-    let p = &traj.points;
+    let p = &traj.points.to_points();
     let n = p.len();
     assert!(n > 10, "{name}: {n} samples");
     let tol = |x: f64| x * (1.0 + 1e-6) + 1e-9;

@@ -43,7 +43,7 @@ fn assert_on_line(arm: &ArmSpec, traj: &Trajectory, goal: &Endpoint) -> f64 {
     let p1 = Vector3::from(goal.position.expect("position"));
     let [x, y, z, w] = goal.quaternion.expect("quaternion");
     let r1 = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
-    let pts = &traj.points;
+    let pts = &traj.points.to_points();
     assert!(pts.len() > 10, "{} samples", pts.len());
     let dt = pts[1].time_from_start;
     let d = p1 - p0;

@@ -143,7 +143,7 @@ fn shelf_and_cage_are_solved_collision_free_through_the_narrow_passage() {
         let worst = dense_clearance(&arm, &scene, &joints);
         assert!(worst > 0.0, "{name}: a link capsule touches a box along the returned path ({worst} mm)");
         let traj = result.trajectory.as_ref().unwrap_or_else(|| panic!("{name}: no trajectory"));
-        let samples: Vec<Vec<f64>> = traj.points.iter().map(|p| p.positions.clone()).collect();
+        let samples: Vec<Vec<f64>> = traj.points.iter().map(|p| p.positions.to_vec()).collect();
         let worst = dense_clearance(&arm, &scene, &samples);
         assert!(worst > 0.0, "{name}: the trajectory touches a box ({worst} mm)");
         // The figures the result reports agree with the path.

@@ -144,7 +144,7 @@ fn a_carried_box_leaves_the_shelf_clear_of_every_board() {
         "the attached object is read, not ignored: {:?}",
         result.warnings
     );
-    let points = &result.trajectory.as_ref().expect("a trajectory").points;
+    let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
     assert!(points.len() > 2);
     let first = &points[0].positions;
     assert!(first.iter().zip(START).all(|(a, b)| (a - b).abs() < 1e-9));

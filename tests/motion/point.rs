@@ -35,7 +35,7 @@ fn a_reachable_point_path_is_followed_with_a_verified_trajectory() {
     let result = execute(&request, &mut RunControl::none()).expect("planned");
     assert!(result.warnings.is_empty(), "{:?}", result.warnings);
     let traj = result.trajectory.expect("trajectory");
-    let first = &traj.points[0];
+    let first = &traj.points.first().expect("points").to_point();
     let last = traj.points.last().expect("points");
     assert!(first.positions.iter().zip(&qa).all(|(a, b)| (a - b).abs() < 1e-9));
     // The goal pose is reached (the goal joints or another branch of the same pose).

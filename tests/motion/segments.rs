@@ -87,7 +87,7 @@ fn goals(request: &PlanRequest) -> Vec<(Vector3<f64>, UnitQuaternion<f64>)> {
 fn assert_clock_and_limits(result: &PlanResult, dt: f64, jerk: Option<f64>) {
     let arm = ArmSpec::paper();
     let traj = result.trajectory.as_ref().expect("trajectory");
-    let pts = &traj.points;
+    let pts = &traj.points.to_points();
     assert_eq!(traj.duration, (pts.len() - 1) as f64 * dt);
     let tol = 1.0 + 1e-9;
     for (k, p) in pts.iter().enumerate() {
@@ -123,7 +123,7 @@ fn assert_clock_and_limits(result: &PlanResult, dt: f64, jerk: Option<f64>) {
 fn assert_segments(request: &PlanRequest, result: &PlanResult) {
     let arm = ArmSpec::paper();
     let traj = result.trajectory.as_ref().expect("trajectory");
-    let pts = &traj.points;
+    let pts = &traj.points.to_points();
     let dt = request.dt;
     let reports: &[SegmentReport] = result.segments.as_deref().expect("segments");
     let asked = request.segments.as_deref().expect("segments");

@@ -58,7 +58,7 @@ fn copp_reference(path: &BlendedPath, v: &[f64], a: &[f64], n: usize) -> f64 {
 /// the positions (mean velocity over a step, central second difference) and of the reported
 /// velocities; at rest at both ends, the endpoints within 1e-9 rad.
 fn assert_within_limits(name: &str, traj: &Trajectory, v: &[f64], a: &[f64], start: &[f64], goal: &[f64]) {
-    let p = &traj.points;
+    let p = &traj.points.to_points();
     let tol = |lim: f64| lim * (1.0 + 1e-9) + 1e-9;
     for (k, pt) in p.iter().enumerate() {
         for j in 0..v.len() {

@@ -188,7 +188,7 @@ fn a_plan_with_a_gripper_is_collision_free_under_a_dense_independent_check() {
         let radius = s.link_radius.expect("arm scenarios give the link radius");
         let mut worst = f64::INFINITY;
         let mut checked = 0;
-        for w in traj.points.windows(2) {
+        for w in traj.points.to_points().windows(2) {
             let (a, b) = (&w[0].positions, &w[1].positions);
             // The gripper's far corner moves at most about 1 mm per sub-step.
             let far = |q: &[f64]| {

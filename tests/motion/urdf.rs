@@ -90,7 +90,7 @@ fn urdf_arm_plans_mbm_problems_collision_free_under_an_independent_dense_check()
             assert!(m > 0.0, "{family} {k}: the planned path comes {m} mm into collision");
             let trajectory = result.trajectory.expect("a trajectory");
             assert_eq!(trajectory.joint_names, JOINTS.map(str::to_owned));
-            let samples: Vec<Vec<f64>> = trajectory.points.iter().map(|p| p.positions.clone()).collect();
+            let samples: Vec<Vec<f64>> = trajectory.points.iter().map(|p| p.positions.to_vec()).collect();
             let m = dense_margin(&check, &disabled, &prims, &samples, 0.002);
             assert!(m > 0.0, "{family} {k}: the trajectory comes {m} mm into collision");
         }

@@ -51,7 +51,7 @@ fn assert_no_self_collision(check: &UrdfCheck, samples: &[Vec<f64>]) {
 }
 
 fn sample_joints(result: &eyrie::pipeline::PlanResult) -> Vec<Vec<f64>> {
-    result.trajectory.as_ref().expect("a trajectory").points.iter().map(|p| p.positions.clone()).collect()
+    result.trajectory.as_ref().expect("a trajectory").points.iter().map(|p| p.positions.to_vec()).collect()
 }
 
 #[test]

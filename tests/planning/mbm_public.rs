@@ -97,7 +97,7 @@ fn every_problem_loads_from_the_spheres_and_the_mesh_urdf() {
 /// samples at most [`DENSE_STEP_RAD`] apart, is free under the independent checker.
 fn assert_trajectory_free(checker: &Checker, objects: &[Primitive], result: &PlanResult, what: &str) -> usize {
     let trajectory = result.trajectory.as_ref().expect("a solved problem has a trajectory");
-    let points = &trajectory.points;
+    let points = &trajectory.points.to_points();
     let mut checked = 0;
     for (k, w) in points.windows(2).enumerate() {
         let (a, b) = (&w[0].positions, &w[1].positions);
@@ -245,7 +245,7 @@ fn run_shared(
         for (p, outcome) in &results {
             let Ok(result) = outcome else { continue };
             let what = format!("{urdf} {} {}", p.family_name(), p.index.unwrap());
-            let points = &result.trajectory.as_ref().expect("a trajectory").points;
+            let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
             let objects = objects_of(p);
             for (k, w) in points.windows(2).enumerate() {
                 let (a, b) = (&w[0].positions, &w[1].positions);

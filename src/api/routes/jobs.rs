@@ -21,9 +21,9 @@ use crate::api::errors::api_error::ApiError;
 use crate::api::http::json::ApiJson;
 use crate::error_code::ErrorCode;
 use crate::jobs::{
-    BackendError, ErrorDetail, JobAccepted, JobId, JobKind, JobPage, JobSpec, JobStatus, JobView, ListQuery,
+    BackendError, ErrorDetail, JobAccepted, JobId, JobKind, JobOutput, JobPage, JobSpec, JobStatus, JobView, ListQuery,
 };
-use crate::pipeline::{PlanRequest, PlanSpec};
+use crate::pipeline::{PlanRequest, PlanSpec, TrajectoryForm, apply_trajectory_form};
 
 /// Default page size of `GET /v1/jobs`.
 pub const DEFAULT_PAGE: usize = 20;
@@ -139,7 +139,25 @@ pub async fn list(
         crate::api::errors::responses::ReadOne))]
 pub async fn get_job(State(state): State<AppState>, Path(raw): Path<String>) -> Result<Json<JobView>, ApiError> {
     let id = job_id(&raw)?;
-    state.backend.get(id).await?.map(Json).ok_or_else(|| unknown(id))
+    let mut view = state.backend.get(id).await?.ok_or_else(|| unknown(id))?;
+    shape_result(&mut view, trajectory_form(&state, id).await?);
+    Ok(Json(view))
+}
+
+/// The `trajectory` form a plan job's request asked for (a job stores every sample, for its
+/// exports, and answers in that form); `samples` for other jobs.
+async fn trajectory_form(state: &AppState, id: JobId) -> Result<TrajectoryForm, ApiError> {
+    Ok(match state.backend.spec(id).await?.as_deref() {
+        Some(JobSpec::Plan(spec)) => spec.request().trajectory,
+        _ => TrajectoryForm::Samples,
+    })
+}
+
+/// `view`'s plan result in `form`.
+fn shape_result(view: &mut JobView, form: TrajectoryForm) {
+    if let Some(JobOutput::Plan(result)) = view.result.as_mut() {
+        apply_trajectory_form(result, form);
+    }
 }
 
 /// Cancels a job: a queued one at once, a running one within one optimiser iteration.
@@ -168,16 +186,21 @@ pub struct JobEvent {
     pub data: String,
 }
 
-fn event_of(view: &JobView) -> Event {
-    let (name, body) =
-        if view.status.is_finished() { (view.status.as_str(), view.clone()) } else { ("progress", view.summary()) };
+fn event_of(view: &JobView, form: TrajectoryForm) -> Event {
+    let (name, body) = if view.status.is_finished() {
+        let mut whole = view.clone();
+        shape_result(&mut whole, form);
+        (view.status.as_str(), whole)
+    } else {
+        ("progress", view.summary())
+    };
     // A JobView always encodes (no maps with non-string keys); fall back to a bare event.
     Event::default().event(name).json_data(&body).unwrap_or_else(|_| Event::default().event(name))
 }
 
 /// The job's updates as events, ending after the final state or at shutdown.
-fn job_events(updates: crate::jobs::JobUpdates) -> impl Stream<Item = Result<Event, Infallible>> {
-    updates.map(|view: Arc<JobView>| Ok(event_of(&view)))
+fn job_events(updates: crate::jobs::JobUpdates, form: TrajectoryForm) -> impl Stream<Item = Result<Event, Infallible>> {
+    updates.map(move |view: Arc<JobView>| Ok(event_of(&view, form)))
 }
 
 /// Server-Sent Events: `progress` events (the job without its result) as it runs, then one
@@ -193,7 +216,7 @@ pub async fn events(State(state): State<AppState>, Path(raw): Path<String>) -> R
     let updates = state.backend.updates(id).await?.ok_or_else(|| unknown(id))?;
     // Streams end with the job's final event, shutdown included: the drain finishes or cancels
     // every job, and the server waits for the answers in flight.
-    let stream = job_events(updates);
+    let stream = job_events(updates, trajectory_form(&state, id).await?);
     let keep_alive = KeepAlive::new().interval(state.config.sse_keep_alive);
     Ok(Sse::new(stream).keep_alive(keep_alive).into_response())
 }

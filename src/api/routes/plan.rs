@@ -26,7 +26,7 @@ use crate::limits::{MAX_BATCH, MAX_BATCH_TRAJECTORY_POINTS};
 use crate::optimize::RunControl;
 use crate::pipeline::execute::execute_spec;
 use crate::pipeline::size::{is_too_many_samples, min_answer_samples};
-use crate::pipeline::{PlanError, PlanRequest, PlanResult, PlanSpec};
+use crate::pipeline::{PlanError, PlanRequest, PlanResult, PlanSpec, apply_trajectory_form};
 
 /// How long past its deadline a plan's answer is awaited before the handler gives up with
 /// `TIMED_OUT`; the work is cancelled then (queued: never started; running: stopped at its next
@@ -106,6 +106,7 @@ pub async fn plan(
 ) -> Result<PresizedJson<PlanResult>, ApiError> {
     request.arm = state.arms.resolve(request.arm.take()).await?;
     let deadline_ms = state.config.deadline_ms(request.deadline_ms)?;
+    let form = request.trajectory;
     // Validate before queueing (once: the worker plans the spec): a request that can never
     // succeed is never told to retry.
     // Off the async runtime and outside the pool: building a URDF arm can take seconds.
@@ -113,7 +114,8 @@ pub async fn plan(
         .off_runtime(move || PlanSpec::new(request))
         .await?
         .inspect_err(|e| count_size_refusal(&state, "/v1/plan", e))?;
-    let result = plan_on_pool(&state, spec, deadline_ms).await?;
+    let mut result = plan_on_pool(&state, spec, deadline_ms).await?;
+    apply_trajectory_form(&mut result, form);
     let size = answer_size_hint(&result);
     Ok(PresizedJson(result, size))
 }
@@ -279,7 +281,10 @@ pub async fn batch(
         let state = &state;
         async move {
             let item = item?;
-            plan_on_pool(state, item.spec, item.deadline_ms).await.map_err(|e| prefixed(e, i))
+            let form = item.spec.request().trajectory;
+            let mut result = plan_on_pool(state, item.spec, item.deadline_ms).await.map_err(|e| prefixed(e, i))?;
+            apply_trajectory_form(&mut result, form);
+            Ok(result)
         }
     });
     let mut results = futures_util::future::join_all(items).await;

@@ -101,7 +101,7 @@ fn finish(
     verify_clock(&trajectory, dt, jerk.as_deref()).map_err(|e| format!("trajectory verification failed: {e}"))?;
     trajectory.min_clearance = min.is_finite().then_some(min);
     let mut pts = Vec::new();
-    let tool_path = trajectory.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect();
+    let tool_path = trajectory.points.iter().map(|p| model.tool_point(p.positions, &mut pts).to_array()).collect();
     Ok(Delivered { trajectory, tool_path, dt, timing: timed.method(), motion_times: timed.motion_times() })
 }
 

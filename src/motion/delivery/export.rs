@@ -13,8 +13,8 @@ pub const SERVOJ_GAIN: u32 = 300;
 
 /// The sample period (s): the spacing of the first two samples (every sample is on one grid).
 pub fn sample_period(trajectory: &Trajectory) -> Real {
-    match trajectory.points.as_slice() {
-        [a, b, ..] => b.time_from_start - a.time_from_start,
+    match (trajectory.points.get(0), trajectory.points.get(1)) {
+        (Some(a), Some(b)) => b.time_from_start - a.time_from_start,
         _ => 0.0,
     }
 }
@@ -32,7 +32,7 @@ pub fn to_csv(trajectory: &Trajectory) -> String {
     out.push('\n');
     for p in &trajectory.points {
         let _ = write!(out, "{}", p.time_from_start);
-        for v in p.positions.iter().chain(&p.velocities).chain(&p.accelerations) {
+        for v in p.positions.iter().chain(p.velocities).chain(p.accelerations) {
             let _ = write!(out, ",{v}");
         }
         out.push('\n');
@@ -65,9 +65,9 @@ pub fn to_urscript(trajectory: &Trajectory, program: &str) -> Result<String, Str
         trajectory.points.len(),
         trajectory.duration
     );
-    let _ = writeln!(out, "  movej({}, a=1.0, v=0.5)", list(&first.positions));
-    for p in &trajectory.points[1..] {
-        let _ = writeln!(out, "  servoj({}, 0, 0, {dt}, {SERVOJ_LOOKAHEAD}, {SERVOJ_GAIN})", list(&p.positions));
+    let _ = writeln!(out, "  movej({}, a=1.0, v=0.5)", list(first.positions));
+    for p in trajectory.points.iter().skip(1) {
+        let _ = writeln!(out, "  servoj({}, 0, 0, {dt}, {SERVOJ_LOOKAHEAD}, {SERVOJ_GAIN})", list(p.positions));
     }
     let _ = writeln!(out, "  stopj(2.0)");
     let _ = writeln!(out, "end");
@@ -79,6 +79,7 @@ pub fn to_urscript(trajectory: &Trajectory, program: &str) -> Result<String, Str
 mod tests {
     use super::*;
     use crate::motion::TrajectoryPoint;
+    use crate::motion::trajectory::Samples;
 
     fn two_samples(dof: usize) -> Trajectory {
         let point = |t: Real, q: Real| TrajectoryPoint {
@@ -89,7 +90,7 @@ mod tests {
         };
         Trajectory {
             joint_names: (1..=dof).map(|i| format!("j{i}")).collect(),
-            points: vec![point(0.0, 0.0), point(0.008, 0.25)],
+            points: Samples::from_points(&[point(0.0, 0.0), point(0.008, 0.25)]).expect("one joint count"),
             duration: 0.008,
             min_clearance: Some(1.0),
         }

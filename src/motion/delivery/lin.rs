@@ -230,7 +230,7 @@ pub struct LinSettings {
 /// Largest tool speed (mm/s) between neighbouring samples, by finite differences.
 fn peak_tool_speed(kin: Kinematics<'_>, delivered: &Delivered) -> Real {
     let p: Vec<Vec3> =
-        delivered.trajectory.points.iter().map(|s| kin.tool_pose(&s.positions).translation.vector).collect();
+        delivered.trajectory.points.iter().map(|s| kin.tool_pose(s.positions).translation.vector).collect();
     p.windows(2).map(|w| (w[1] - w[0]).norm() / delivered.dt).fold(0.0, Real::max)
 }
 
@@ -238,7 +238,7 @@ fn peak_tool_speed(kin: Kinematics<'_>, delivered: &Delivered) -> Real {
 fn off_line(kin: Kinematics<'_>, line: &Line, delivered: &Delivered) -> Option<(Real, Real)> {
     let n = delivered.trajectory.points.len().max(2) - 1;
     delivered.trajectory.points.iter().enumerate().find_map(|(k, s)| {
-        let (dp, dr) = line.deviation(&kin.tool_pose(&s.positions));
+        let (dp, dr) = line.deviation(&kin.tool_pose(s.positions));
         (dp > TOLERANCE_MM || dr > TOLERANCE_RAD).then_some((k as Real / n as Real, dp))
     })
 }

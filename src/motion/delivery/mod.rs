@@ -8,3 +8,4 @@ pub mod lin;
 pub mod sequence;
 pub mod verify;
 pub mod verify_clock;
+pub mod waypoint_samples;

@@ -26,7 +26,8 @@ use crate::collision::certificate::{EdgeCheck, MotionBound, Scratch, certify_edg
 use crate::collision::model::CollisionModel;
 use crate::kinematics::ArmSpec;
 use crate::math::Real;
-use crate::motion::{Trajectory, TrajectoryPoint};
+use crate::motion::Trajectory;
+use crate::motion::trajectory::Samples;
 
 /// Factor on the acceleration scaling of segments next to a blend.
 pub const BLEND_SCALE: Real = 0.5;
@@ -115,23 +116,25 @@ fn build(parts: &[Part<'_>], overlaps: &[usize], dt: Real, joint_names: &[String
     let starts = offsets(parts, overlaps);
     let last = parts.len() - 1;
     let total = starts[last] + periods(parts[last].trajectory);
-    let points = (0..=total)
-        .map(|k| {
-            let i = starts[..=last].partition_point(|&o| o <= k) - 1;
-            let mut p = parts[i].trajectory.points[k - starts[i]].clone();
-            if i > 0 && k < starts[i - 1] + periods(parts[i - 1].trajectory) {
-                let prev = &parts[i - 1].trajectory.points;
-                let (q, end) = (&prev[k - starts[i - 1]], &prev[prev.len() - 1]);
+    let mut points = Samples::with_capacity(parts[0].trajectory.points.dof(), total + 1);
+    for k in 0..=total {
+        let i = starts[..=last].partition_point(|&o| o <= k) - 1;
+        let mut p = points.push_zero(k as Real * dt);
+        if let Some(own) = parts[i].trajectory.points.get(k - starts[i]) {
+            p.copy_from(own);
+        }
+        *p.time_from_start = k as Real * dt;
+        if i > 0 && k < starts[i - 1] + periods(parts[i - 1].trajectory) {
+            let prev = &parts[i - 1].trajectory.points;
+            if let (Some(q), Some(end)) = (prev.get(k - starts[i - 1]), prev.last()) {
                 for j in 0..p.positions.len() {
                     p.positions[j] += q.positions[j] - end.positions[j];
                     p.velocities[j] += q.velocities[j];
                     p.accelerations[j] += q.accelerations[j];
                 }
             }
-            p.time_from_start = k as Real * dt;
-            p
-        })
-        .collect();
+        }
+    }
     Trajectory { joint_names: joint_names.to_vec(), points, duration: total as Real * dt, min_clearance: None }
 }
 
@@ -146,14 +149,14 @@ fn within(value: Real, limit: Real) -> bool {
 fn window_ok(
     (arm, model): (&ArmSpec, &CollisionModel),
     limits: &SequenceLimits<'_>,
-    points: &[TrajectoryPoint],
+    points: &Samples,
     tool: &[[Real; 3]],
     (k0, k1): (usize, usize),
     (goal, radius): (&[Real; 3], Real),
 ) -> Option<(Real, Real)> {
     let (mut near, mut far) = (Real::INFINITY, 0.0 as Real);
     for k in k0..=k1 {
-        let p = &points[k];
+        let p = points.get(k)?;
         let d = distance(&tool[k], goal);
         (near, far) = (near.min(d), far.max(d));
         let speed = p.velocities.iter().map(|v| v * v).sum::<Real>().sqrt();
@@ -170,15 +173,16 @@ fn window_ok(
             }
             if let Some(jerk) = limits.jerk
                 && k > 0
-                && !within((p.accelerations[j] - points[k - 1].accelerations[j]) / limits.dt, jerk[j])
+                && let Some(before) = points.get(k - 1)
+                && !within((p.accelerations[j] - before.accelerations[j]) / limits.dt, jerk[j])
             {
                 return None;
             }
         }
     }
     let (bound, mut scratch) = (MotionBound::for_model(model), Scratch::default());
-    for k in k0.saturating_sub(1)..(k1 + 1).min(points.len() - 1) {
-        let (a, b) = (&points[k].positions, &points[k + 1].positions);
+    for k in k0.saturating_sub(1)..(k1 + 1).min(points.len().saturating_sub(1)) {
+        let (a, b) = (points.get(k)?.positions, points.get(k + 1)?.positions);
         if !matches!(certify_edge(model, &bound, a, b, &mut scratch), EdgeCheck::Free { .. }) {
             return None;
         }
@@ -209,7 +213,7 @@ pub fn compose(
     let Some(first) = parts.first() else { return Err(ComposeError::Failed("the sequence is empty".into())) };
     let mut pts = Vec::new();
     let mut tool_of = |t: &Trajectory| -> Vec<[Real; 3]> {
-        t.points.iter().map(|p| model.tool_point(&p.positions, &mut pts).to_array()).collect()
+        t.points.iter().map(|p| model.tool_point(p.positions, &mut pts).to_array()).collect()
     };
     let tools: Vec<Vec<[Real; 3]>> = parts.iter().map(|p| tool_of(p.trajectory)).collect();
     let goals: Vec<[Real; 3]> = tools.iter().map(|t| *t.last().unwrap_or(&[0.0; 3])).collect();
@@ -254,8 +258,10 @@ pub fn compose(
         if shrunk {
             continue;
         }
-        let (start, goal) = (&first.trajectory.points[0].positions, &parts[last].trajectory.points);
-        let goal = &goal[goal.len() - 1].positions;
+        let (Some(start), Some(goal)) = (first.trajectory.points.first(), parts[last].trajectory.points.last()) else {
+            return Err(failed("a part has no samples".into()));
+        };
+        let (start, goal) = (start.positions, goal.positions);
         let failed_at = match verify_trajectory(&trajectory, arm, vs, acc, model, start, goal) {
             Ok(min) => match verify_clock(&trajectory, limits.dt, limits.jerk) {
                 Ok(()) => {

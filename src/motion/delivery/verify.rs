@@ -71,7 +71,7 @@ pub fn verify_trajectory(
 ) -> Result<Real, VerifyError> {
     verify_limits(trajectory, arm, (velocity_scaling, acceleration_scaling), (start, goal))?;
     let bound = MotionBound::for_model(model);
-    certify_polyline(model, &bound, trajectory.points.iter().map(|p| p.positions.as_slice()))
+    certify_polyline(model, &bound, trajectory.points.iter().map(|p| p.positions))
         .map_err(|(sample, check)| VerifyError::Collision { sample, check })
 }
 
@@ -90,7 +90,7 @@ pub fn verify_trajectory_on_lines(
     (lines, path_clearance): (&[Option<usize>], Real),
 ) -> Result<Real, VerifyError> {
     verify_limits(trajectory, arm, scaling, (start, goal))?;
-    let points: Vec<&[Real]> = trajectory.points.iter().map(|p| p.positions.as_slice()).collect();
+    let points: Vec<&[Real]> = trajectory.points.iter().map(|p| p.positions).collect();
     if lines.len() != points.len() {
         return verify_trajectory(trajectory, arm, scaling.0, scaling.1, model, start, goal);
     }

@@ -54,16 +54,16 @@ pub fn verify_clock(trajectory: &Trajectory, dt: Real, max_jerk: Option<&[Real]>
     }
     let largest = |v: &[Real]| v.iter().map(|x| x.abs()).fold(0.0, Real::max);
     for (which, p) in [("first", points.first()), ("last", points.last())] {
-        let value = p.map_or(0.0, |p| largest(&p.accelerations));
+        let value = p.map_or(0.0, |p| largest(p.accelerations));
         if value != 0.0 {
             return Err(ClockError::NotAtRest { which, value });
         }
     }
     let Some(jmax) = max_jerk else { return Ok(()) };
-    for (sample, w) in points.windows(2).enumerate() {
-        let h = w[1].time_from_start - w[0].time_from_start;
+    for (sample, (w0, w1)) in points.iter().zip(points.iter().skip(1)).enumerate() {
+        let h = w1.time_from_start - w0.time_from_start;
         for (joint, &limit) in jmax.iter().enumerate() {
-            let value = (w[1].accelerations[joint] - w[0].accelerations[joint]) / h;
+            let value = (w1.accelerations[joint] - w0.accelerations[joint]) / h;
             if value.is_nan() || value.abs() > limit * (1.0 + LIMIT_TOLERANCE) {
                 return Err(ClockError::Jerk { sample, joint, value, limit });
             }

@@ -35,6 +35,7 @@ use crate::motion::timing::blend::{BlendedPath, Jet};
 use crate::motion::timing::jerk_chain::JerkChain;
 use crate::motion::timing::jerk_timing::JerkPath;
 use crate::motion::timing::phase::Profile;
+use crate::motion::trajectory::Samples;
 use crate::motion::{Trajectory, TrajectoryPoint};
 use error::TimingError;
 use grid::grid_periods;
@@ -358,23 +359,22 @@ impl TimedPath {
         let clock = n as Real * dt;
         let r = if clock > 0.0 { (self.duration / clock).min(1.0) } else { 1.0 };
         let lines = (0..=n).map(|k| self.line_at(k as Real * dt * r)).collect();
-        let mut points: Vec<TrajectoryPoint> = (0..=n)
-            .map(|k| {
-                let t = k as Real * dt;
-                let mut p = self.sample(t * r);
-                p.time_from_start = t;
-                p.velocities.iter_mut().for_each(|v| *v *= r);
-                p.accelerations.iter_mut().for_each(|a| *a *= r * r);
-                p
-            })
-            .collect();
+        let mut points = Samples::with_capacity(self.end.len(), n + 1);
+        for k in 0..=n {
+            let t = k as Real * dt;
+            let mut p = points.push_zero(t);
+            p.set(&self.sample(t * r));
+            *p.time_from_start = t;
+            p.velocities.iter_mut().for_each(|v| *v *= r);
+            p.accelerations.iter_mut().for_each(|a| *a *= r * r);
+        }
         // At rest at both ends: the acceleration of a profile without a jerk limit jumps at
         // `t = 0`; the sample reports the state before the start, as the last one does after the end.
-        if let Some(first) = points.first_mut() {
+        if let Some(first) = points.get_mut(0) {
             first.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
-        if let Some(last) = points.last_mut() {
-            last.positions.clone_from(&self.end);
+        if let Some(last) = points.get_mut(n) {
+            last.positions.iter_mut().zip(&self.end).for_each(|(q, e)| *q = *e);
             last.velocities.iter_mut().for_each(|v| *v = 0.0);
             last.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
@@ -406,11 +406,11 @@ mod tests {
         let t = time_path(&path, &[3.0, 2.0], &[10.0, 5.0], 1.0, 1.0).expect("timed");
         let (traj, dt) = t.sampled(vec!["a".into(), "b".into()], 0.01, 100_000);
         assert_eq!(dt, 0.01);
-        let first = &traj.points[0];
+        let first = traj.points.first().expect("points");
         let last = traj.points.last().expect("points");
         assert_eq!(first.positions, path[0]);
         assert_eq!(last.positions, path[2]);
-        assert!(first.velocities.iter().chain(&last.velocities).all(|v| *v == 0.0));
+        assert!(first.velocities.iter().chain(last.velocities).all(|v| *v == 0.0));
         assert_eq!(last.time_from_start, traj.duration);
         assert!(traj.duration >= t.duration() && traj.duration < t.duration() + 0.01);
         assert!(traj.points.iter().enumerate().all(|(k, p)| p.time_from_start == k as Real * 0.01));

@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+use eyrie::motion::trajectory::Samples;
 use eyrie::motion::{Trajectory, TrajectoryPoint};
 use eyrie::optimize::Algorithm;
 use eyrie::pipeline::{Mode, PathReport, PlanResult};
@@ -108,7 +109,7 @@ pub fn plan_result(
 /// sampled `samples` times: s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its derivatives.
 pub fn quintic_trajectory(joints: usize, samples: usize) -> Trajectory {
     let duration = 2.0;
-    let points = (0..samples)
+    let points: Vec<TrajectoryPoint> = (0..samples)
         .map(|i| {
             let t = duration * i as f64 / (samples - 1) as f64;
             let tau = t / duration;
@@ -126,7 +127,7 @@ pub fn quintic_trajectory(joints: usize, samples: usize) -> Trajectory {
         .collect();
     Trajectory {
         joint_names: (1..=joints).map(|j| format!("joint_{j}")).collect(),
-        points,
+        points: Samples::from_points(&points).expect("one joint count"),
         duration,
         min_clearance: Some(10.0),
     }
