@@ -5,8 +5,9 @@ use utoipa::ToSchema;
 
 use crate::math::Real;
 
-/// One sample of the trajectory, owned: a timing's state at one instant, and the schema of
-/// every element of [`Trajectory::points`].
+// Owned: a timing's state at one instant, and the schema of every element of
+// `Trajectory::points` (whose samples are stored flat).
+/// One sample of the trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct TrajectoryPoint {
     /// Time since the start (s).
