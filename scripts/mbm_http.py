@@ -9,7 +9,9 @@ every problem once per answer form (`--forms`, default `samples,waypoints,none`:
 (arm mode, the spheres URDF and its SRDF, seed 0, as `eyrie mbm` plans them). Per form it
 prints the solved count, the median and p95 time (ms) from sending the request to having read
 the whole response, the time added over the in-process time of the same problem (median, p95),
-the server's own `elapsed_ms` and the answer's body size. The request body is encoded before
+the server's own `elapsed_ms`, the request-to-response time less that `elapsed_ms` (paired
+per request: what the HTTP path adds around the plan, however loaded the machine) and the
+answer's body size. The request body is encoded before
 the clock starts; the answer is parsed after it stops. Stops the server by its PID.
 
     scripts/mbm_http.py [--eyrie target/release/eyrie] [--limit N] [--forms F,...] DIR...
@@ -107,7 +109,8 @@ def main():
                 break
             except OSError:
                 time.sleep(0.05)
-        stats = {form: {"times": [], "added": [], "served": [], "bytes": [], "failed": 0} for form in forms}
+        stats = {form: {"times": [], "added": [], "served": [], "transport": [], "bytes": [], "failed": 0}
+                 for form in forms}
         # One kept-alive connection, as a cell controller holds one.
         connection = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
         for n, (key, bodies) in enumerate(problems):
@@ -125,6 +128,7 @@ def main():
                     row["times"].append(ms)
                     row["added"].append(ms - reference[key])
                     row["served"].append(answer_json.get("elapsed_ms", 0.0))
+                    row["transport"].append(ms - answer_json.get("elapsed_ms", 0.0))
                     row["bytes"].append(len(text))
                 else:
                     row["failed"] += 1
@@ -133,16 +137,17 @@ def main():
         print(f"problems {len(problems)}; in process (eyrie mbm): solved {len(in_process)}, "
               f"median {statistics.median(in_process):.2f} ms, p95 {nearest_rank(in_process, 0.95):.2f} ms")
         print("| answer | solved | request to response: median | p95 | added over in process: median | p95 "
-              "| server's elapsed_ms: median | body: median | max |")
-        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+              "| server's elapsed_ms: median | request to response less elapsed_ms: median | p95 | body: median | max |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
         for form in forms:
             row = stats[form]
             if not row["times"]:
-                print(f"| `{form}` | 0 (failed {row['failed']}) | | | | | | | |")
+                print(f"| `{form}` | 0 (failed {row['failed']}) | | | | | | | | | |")
                 continue
             print(f"| `{form}` | {len(row['times'])} | {statistics.median(row['times']):.2f} ms "
                   f"| {nearest_rank(row['times'], 0.95):.2f} ms | {statistics.median(row['added']):.2f} ms "
                   f"| {nearest_rank(row['added'], 0.95):.2f} ms | {statistics.median(row['served']):.2f} ms "
+                  f"| {statistics.median(row['transport']):.2f} ms | {nearest_rank(row['transport'], 0.95):.2f} ms "
                   f"| {statistics.median(row['bytes']) / 1e3:.1f} kB | {max(row['bytes']) / 1e3:.1f} kB |")
     finally:
         server.terminate()
