@@ -21,4 +21,5 @@ mod robots_bad_input;
 mod runtime;
 mod shutdown;
 mod socket;
+mod trajectory_forms;
 mod viewer;
