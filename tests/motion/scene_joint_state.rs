@@ -122,6 +122,6 @@ fn planned_unknown_and_fixed_joints_of_the_state_are_skipped() {
     // the robot may name joints the URDF does not have or fixes.
     let state = [("j1", 2.0), ("j2", -2.0), ("neck", 9.0), ("camera_mount", 9.0)];
     let result = execute(&request(&state), &mut RunControl::none()).expect("plans");
-    let first = &result.trajectory.as_ref().expect("a trajectory").points[0].positions;
+    let first = &result.trajectory.as_ref().expect("a trajectory").points.first().expect("a sample").positions.to_vec();
     assert!(first.iter().all(|v| v.abs() < 1e-12), "{first:?}");
 }

@@ -107,7 +107,7 @@ fn a_box_the_matrix_lets_the_gripper_touch_is_planned_through_and_every_other_li
         "the link-object entries are read, not ignored: {:?}",
         result.warnings
     );
-    let points = &result.trajectory.as_ref().expect("a trajectory").points;
+    let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
     assert!(points.len() > 2);
     let mut closest = f64::INFINITY;
     for w in points.windows(2) {
