@@ -73,7 +73,7 @@ fn all_eight_arm_scenarios_are_solved_collision_free_within_limits() {
         let traj = result.trajectory.as_ref().unwrap_or_else(|| panic!("{}: no trajectory", s.name));
         let (start, goal) = (s.start.joints.as_ref().expect("joints"), s.goal.joints.as_ref().expect("joints"));
         let first = &traj.points.first().expect("points").to_point();
-        let last = traj.points.last().expect("points");
+        let last = &traj.points.last().expect("points").to_point();
         for (got, want) in [(&first.positions, start), (&last.positions, goal)] {
             let err = got.iter().zip(want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(err <= 1e-9, "{}: endpoint off by {err} rad", s.name);

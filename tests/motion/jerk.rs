@@ -220,7 +220,7 @@ fn arm_scenarios_with_a_jerk_limit_are_controller_ready() {
         for q in &joints[1..joints.len() - 1] {
             let at = traj.points.iter().find(|p| p.positions.iter().zip(q).all(|(a, b)| (a - b).abs() < 1e-12));
             let at = at.unwrap_or_else(|| panic!("{}: no sample at the corner {q:?}", s.name));
-            assert!(at.velocities.iter().chain(&at.accelerations).all(|x| x.abs() < 1e-9), "{}: moving", s.name);
+            assert!(at.velocities.iter().chain(at.accelerations).all(|x| x.abs() < 1e-9), "{}: moving", s.name);
         }
     }
 }
@@ -234,7 +234,7 @@ fn without_a_jerk_limit_the_samples_are_on_the_grid_too() {
     for (k, p) in traj.points.iter().enumerate() {
         assert_eq!(p.time_from_start, k as f64 * 0.008, "sample {k}");
     }
-    let last = traj.points.last().expect("points");
+    let last = &traj.points.last().expect("points").to_point();
     assert!(last.velocities.iter().chain(&last.accelerations).all(|x| *x == 0.0));
 }
 

@@ -100,7 +100,7 @@ fn a_jerk_limited_lin_passes_its_subdivision_without_stopping_and_stays_on_the_l
     let traj = result.trajectory.as_ref().expect("trajectory");
     let joints = result.path.joints.as_ref().expect("joints");
     assert!(joints.len() > 3, "a LIN has a subdivision: {} waypoints", joints.len());
-    let goal_q = &traj.points[traj.points.len() - 1].positions;
+    let goal_q = &traj.points.last().expect("a sample").positions.to_vec();
     let stops = assert_blended("lin", traj, (&arm.max_velocity, &arm.max_acceleration, &jerk), (&START, goal_q));
     assert_eq!(stops, 0, "a LIN move through its subdivision stops");
     let d = p1 - p0;

@@ -180,6 +180,6 @@ fn the_readme_example_ends_on_the_goal_joints() {
     let traj = result.trajectory.expect("trajectory");
     let peak = assert_on_line(&arm, &traj, &pose);
     assert!(peak <= 100.0 * (1.0 + 1e-9), "tool speed {peak} mm/s");
-    let end = &traj.points[traj.points.len() - 1].positions;
+    let end = &traj.points.last().expect("a sample").positions.to_vec();
     assert!(end.iter().zip(&goal_q).all(|(a, b)| (a - b).abs() < 1e-3), "{end:?}");
 }

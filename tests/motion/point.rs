@@ -36,7 +36,7 @@ fn a_reachable_point_path_is_followed_with_a_verified_trajectory() {
     assert!(result.warnings.is_empty(), "{:?}", result.warnings);
     let traj = result.trajectory.expect("trajectory");
     let first = &traj.points.first().expect("points").to_point();
-    let last = traj.points.last().expect("points");
+    let last = &traj.points.last().expect("points").to_point();
     assert!(first.positions.iter().zip(&qa).all(|(a, b)| (a - b).abs() < 1e-9));
     // The goal pose is reached (the goal joints or another branch of the same pose).
     let want = tool_pose(&arm, &qb);
