@@ -10,7 +10,7 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query;
 use parry3d_f64::shape::{Ball, SharedShape};
 
-use crate::geometry::{RobotBody, Solids, Sphere};
+use crate::geometry::{RobotBody, Solids, Sphere, ball_cover};
 use crate::kinematics::robot::model::frame_pose;
 use crate::kinematics::{Frame, RobotModel};
 use crate::math::{Real, Vec3};
@@ -67,6 +67,23 @@ pub struct RobotBodies {
     /// Per chain joint, the longest slide of a prismatic joint within its limits (mm; 0 for a
     /// revolute joint): how much it may lengthen the chain.
     pub travel: Vec<Real>,
+    /// For a mesh robot, every body's balls ([`Self::collision_balls`]); empty otherwise.
+    pub covers: Vec<CollisionBall>,
+}
+
+/// One ball of a robot for sphere checks, fixed in a moving frame of the chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionBall {
+    /// The body it is or covers (index into [`RobotBodies::bodies`]).
+    pub body: usize,
+    /// The moving frame carrying it.
+    pub frame: usize,
+    /// Centre in that frame (mm).
+    pub center: Vec3,
+    /// Radius (mm).
+    pub radius: Real,
+    /// True when the ball is the body; false when it is one of the balls covering it.
+    pub exact: bool,
 }
 
 /// A ball holding every body of one link, fixed in the link's moving frame.
@@ -109,6 +126,30 @@ fn group_ball(bodies: &[Body]) -> GroupBall {
     GroupBall { frame: bodies[0].frame, center, radius }
 }
 
+/// The balls of every body when some body is a convex hull (a mesh robot): a ball body
+/// itself, the covering balls of a hull, box or cylinder, the bounding ball of anything else.
+fn cover_bodies(bodies: &[Body]) -> Vec<CollisionBall> {
+    if !bodies.iter().any(|b| ball_cover::is_hull(b.shape.as_ref())) {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    for (i, b) in bodies.iter().enumerate() {
+        let one =
+            |center: Vec3, radius: Real, exact: bool| CollisionBall { body: i, frame: b.frame, center, radius, exact };
+        if let Some(r) = b.ball {
+            out.push(one(b.center, r, true));
+            continue;
+        }
+        match ball_cover::cover_shape(b.shape.as_ref()).filter(|c| !c.is_empty()) {
+            Some(cover) => {
+                out.extend(cover.iter().map(|c| one(b.local.rotation * c.center + b.local.origin, c.radius, false)))
+            }
+            None => out.push(one(b.center, b.radius, false)),
+        }
+    }
+    out
+}
+
 /// The closest obstacle of a body: `(body, signed distance less clearance (mm), obstacle's
 /// request index)`.
 pub type ObstacleHit = (usize, Real, usize);
@@ -129,7 +170,6 @@ impl RobotBodies {
     /// The bodies of `robot`; with `self_collision`, its link pairs as body pairs.
     pub fn new(robot: &RobotModel, self_collision: bool) -> Self {
         let mut bodies = Vec::new();
-        let mut by_link: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
         for (l, link) in robot.links.iter().enumerate() {
             for s in &link.shapes {
                 let local = link.offset.then(&s.local);
@@ -137,7 +177,6 @@ impl RobotBodies {
                 let c = sphere.center();
                 let center = local.rotation * Vec3::new(c.x, c.y, c.z) + local.origin;
                 let ball = s.shape.as_ball().filter(|_| c.length() == 0.0).map(|b| b.radius);
-                by_link[l].push(bodies.len());
                 bodies.push(Body {
                     link: l,
                     frame: link.frame,
@@ -150,30 +189,7 @@ impl RobotBodies {
                 });
             }
         }
-        let groups: Vec<(usize, usize)> =
-            by_link.iter().filter(|b| !b.is_empty()).map(|b| (b[0], b[b.len() - 1] + 1)).collect();
-        let mut group_of = vec![usize::MAX; by_link.len()];
-        for (g, l) in by_link.iter().enumerate().filter(|(_, b)| !b.is_empty()).map(|(l, _)| l).enumerate() {
-            group_of[l] = g;
-        }
-        let mut pairs = Vec::new();
-        let mut pair_blocks = Vec::new();
-        if self_collision {
-            for &(a, b) in &robot.self_pairs {
-                let start = pairs.len();
-                for &i in &by_link[a] {
-                    for &j in &by_link[b] {
-                        pairs.push(if bodies[i].frame <= bodies[j].frame { (i, j) } else { (j, i) });
-                    }
-                }
-                if pairs.len() > start {
-                    let inset = robot.links[a].self_inset + robot.links[b].self_inset;
-                    pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
-                }
-            }
-        }
-        let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
-        let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
+        let link_pairs: &[(usize, usize)] = if self_collision { &robot.self_pairs } else { &[] };
         let travel = robot
             .chain
             .joints
@@ -186,17 +202,82 @@ impl RobotBodies {
                 _ => 0.0,
             })
             .collect();
-        Self {
-            travel,
-            chain: robot.chain.clone(),
-            link_names: robot.links.iter().map(|l| l.name.clone()).collect(),
-            bodies,
-            pairs,
-            groups,
-            group_balls,
-            pair_insets,
-            pair_blocks,
+        let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
+        Self::from_parts(robot.chain.clone(), link_names, bodies, link_pairs, travel)
+    }
+
+    /// The bodies `bodies` (in link order) on `chain`, checked against each other on the link
+    /// pairs `link_pairs`; `travel` as [`Self::travel`]. A robot with a convex hull among its
+    /// bodies also gets its covering balls ([`Self::collision_balls`]).
+    pub fn from_parts(
+        chain: crate::kinematics::KinematicChain,
+        link_names: Vec<String>,
+        bodies: Vec<Body>,
+        link_pairs: &[(usize, usize)],
+        travel: Vec<Real>,
+    ) -> Self {
+        let mut by_link: Vec<Vec<usize>> = vec![Vec::new(); link_names.len()];
+        for (i, b) in bodies.iter().enumerate() {
+            if let Some(l) = by_link.get_mut(b.link) {
+                l.push(i);
+            }
         }
+        let groups: Vec<(usize, usize)> =
+            by_link.iter().filter(|b| !b.is_empty()).map(|b| (b[0], b[b.len() - 1] + 1)).collect();
+        let mut group_of = vec![usize::MAX; by_link.len()];
+        for (g, l) in by_link.iter().enumerate().filter(|(_, b)| !b.is_empty()).map(|(l, _)| l).enumerate() {
+            group_of[l] = g;
+        }
+        let mut pairs = Vec::new();
+        let mut pair_blocks = Vec::new();
+        for &(a, b) in link_pairs {
+            let (Some(on_a), Some(on_b)) = (by_link.get(a), by_link.get(b)) else { continue };
+            let start = pairs.len();
+            for &i in on_a {
+                for &j in on_b {
+                    pairs.push(if bodies[i].frame <= bodies[j].frame { (i, j) } else { (j, i) });
+                }
+            }
+            if pairs.len() > start {
+                let inset = bodies[on_a[0]].self_inset + bodies[on_b[0]].self_inset;
+                pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
+            }
+        }
+        let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
+        let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
+        let covers = cover_bodies(&bodies);
+        Self { travel, chain, link_names, bodies, pairs, groups, group_balls, pair_insets, pair_blocks, covers }
+    }
+
+    /// Every ball of the robot for sphere checks, in body order: a ball body itself
+    /// (`exact`), or one of the balls covering another body (a proxy: its hit means "ask the
+    /// exact check of that body"). Empty unless every body is a ball or some body is a
+    /// convex hull (a mesh robot).
+    pub fn collision_balls(&self) -> Vec<CollisionBall> {
+        if self.covers.is_empty() {
+            if !self.bodies.iter().all(|b| b.ball.is_some()) {
+                return Vec::new();
+            }
+            return self
+                .bodies
+                .iter()
+                .enumerate()
+                .map(|(i, b)| CollisionBall {
+                    body: i,
+                    frame: b.frame,
+                    center: b.center,
+                    radius: b.ball.unwrap_or(b.radius),
+                    exact: true,
+                })
+                .collect();
+        }
+        self.covers.clone()
+    }
+
+    /// The link pairs checked against each other (link indices), in [`Self::pair_blocks`] order.
+    pub fn link_pairs(&self) -> Vec<(usize, usize)> {
+        let link = |g: usize| self.groups.get(g).map_or(usize::MAX, |&(s, _)| self.bodies[s].link);
+        self.pair_blocks.iter().map(|b| (link(b.a), link(b.b))).collect()
     }
 
     /// Number of planned variables of the chain.
@@ -319,6 +400,41 @@ impl RobotBodies {
         }
         pair_out.clear();
         pair_out.extend((0..self.pairs.len()).map(|k| self.pair_distance(k, &placed)));
+    }
+
+    /// The exact clearances of the bodies whose entry of `body_out` is at most `below` (mm) on
+    /// entry, and the exact distances of the pairs whose entry of `pair_out` is (as
+    /// [`Self::clearances_into`] measures them); every other entry is kept as it is (a lower
+    /// bound from the robot's balls).
+    #[allow(clippy::too_many_arguments)]
+    pub fn refine_clearances(
+        &self,
+        q: &[Real],
+        spheres: &[Sphere],
+        solids: &Solids,
+        clearance: Real,
+        cap: Real,
+        below: Real,
+        body_out: &mut [Real],
+        pair_out: &mut [Real],
+    ) {
+        if !body_out.iter().chain(pair_out.iter()).any(|d| *d <= below || d.is_nan()) {
+            return;
+        }
+        let mut frames = [Frame::identity(); MAX_FRAMES];
+        self.frames(q, &mut frames);
+        let mut placed = Vec::with_capacity(self.bodies.len());
+        self.place(&frames, &mut placed);
+        for (i, (p, o)) in placed.iter().zip(body_out.iter_mut()).enumerate() {
+            if *o <= below || o.is_nan() {
+                *o = self.obstacle_distance(i, p, spheres, solids, clearance, cap).map_or(Real::INFINITY, |(d, _)| d);
+            }
+        }
+        for (k, o) in pair_out.iter_mut().enumerate() {
+            if *o <= below || o.is_nan() {
+                *o = self.pair_distance(k, &placed);
+            }
+        }
     }
 
     /// The closest obstacle contact `(body, distance, obstacle)` and the closest self pair

@@ -35,6 +35,14 @@
 //! centre is `c_b`). For a pair on frames `k_a ≤ k_b`, joints `j < k_a` move
 //! both bodies rigidly together, so only `k_a ≤ j < k_b` count. The flange point uses the
 //! chain's tip offset in place of `|c_b| + r_b`.
+//!
+//! **Mesh robots** ([`CollisionModel::covering_model`]). The motion is first certified on the
+//! robot's covering balls, a ball robot whose balls contain the bodies: free there is free for
+//! the bodies. Otherwise the bodies' own certificate decides, on clearances that are the balls'
+//! lower bounds where those keep more than [`crate::collision::model::EXACT_BELOW_MM`] and exact
+//! elsewhere. Any lower bound serves: a body's true clearance `d` changes no faster than the
+//! body moves, so `d(t) ≥ c_a − t M` and `d(t) ≥ c_b − (1 − t) M`, and `c_a + c_b > M` keeps
+//! one of them positive for every `t`.
 
 use parry3d_f64::math::Vector;
 
@@ -350,11 +358,20 @@ pub struct Scratch {
     stack: Vec<(Real, Real, usize, usize)>,
     /// The two ends of the last motion [`certify_edge_reusing`] checked, with their clearances.
     known: Vec<(Vec<Real>, Clearances)>,
+    /// For a mesh robot, the buffers and bound of its covering balls' model.
+    covering: Option<Box<CoveringScratch>>,
+}
+
+/// The certificate's buffers for a mesh robot's covering balls ([`CollisionModel::covering_model`]).
+#[derive(Debug, Default)]
+struct CoveringScratch {
+    bound: Option<MotionBound>,
+    scratch: Scratch,
 }
 
 impl Scratch {
     /// The clearances measured at the end `qb` of the last motion [`certify_edge`] certified
-    /// free (or reached a verdict on), if any.
+    /// free (or reached a verdict on), if any (none when a mesh robot's balls certified it).
     pub fn end_clearances(&self) -> Option<&Clearances> {
         self.store[..self.used].get(1)
     }
@@ -413,6 +430,22 @@ fn certify(
     s: &mut Scratch,
     reuse: bool,
 ) -> EdgeCheck {
+    if let Some(balls) = model.covering_model() {
+        let CoveringScratch { bound, scratch } = &mut **s.covering.get_or_insert_with(Default::default);
+        let bound = match bound {
+            Some(b) if b.fits(balls) => b,
+            _ => bound.insert(MotionBound::for_model(balls)),
+        };
+        let check = if reuse {
+            certify_edge_reusing(balls, bound, qa, qb, scratch)
+        } else {
+            certify_edge(balls, bound, qa, qb, scratch)
+        };
+        if check.is_free() {
+            s.used = 0;
+            return check;
+        }
+    }
     let own;
     let bound = if bound.fits(model) {
         bound

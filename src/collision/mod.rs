@@ -4,6 +4,7 @@
 pub mod bodies;
 pub mod certificate;
 pub mod clearance_bound;
+pub mod covering;
 pub mod fast;
 pub mod model;
 pub mod polyline;

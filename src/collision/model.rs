@@ -11,6 +11,7 @@ use parry3d_f64::shape::Segment;
 use std::sync::Arc;
 
 use crate::collision::bodies::RobotBodies;
+use crate::collision::covering::Covering;
 use crate::collision::fast::FastScene;
 use crate::geometry::{RobotBody, Solids, Sphere};
 use crate::kinematics::{ArmSpec, DhConvention, RobotModel};
@@ -18,6 +19,15 @@ use crate::math::Real;
 
 /// With a BVH over the solids, clearances to solids are capped here (mm): still lower bounds.
 const SOLID_CLEARANCE_CAP: Real = 500.0;
+
+/// A mesh robot's body or pair whose balls keep more than this (mm) is not measured exactly:
+/// its balls' lower bound stands (above the arm objective's margin and its gradient slack).
+pub const EXACT_BELOW_MM: Real = 25.0;
+
+thread_local! {
+    /// A mesh robot's ball clearances of the configuration being measured.
+    static BALL_CLEARANCES: std::cell::RefCell<Clearances> = std::cell::RefCell::new(Clearances::default());
+}
 
 /// Segments shorter than this (mm) are no capsule.
 const MIN_CAPSULE_LENGTH: Real = 1e-9;
@@ -105,6 +115,10 @@ pub struct CollisionModel {
     pair_levels: Vec<(usize, usize)>,
     /// The obstacles laid out for the hot loop, when every robot body is a ball.
     fast: Option<Arc<FastScene>>,
+    /// For a mesh robot, the model of its covering balls (a ball robot: the hot loop).
+    proxy: Option<Arc<CollisionModel>>,
+    /// For a mesh robot, which body and pair each covering ball and ball pair stands for.
+    covering: Option<Arc<Covering>>,
 }
 
 /// Per-configuration clearances: per capsule (min over spheres) and per self-collision pair (mm).
@@ -192,6 +206,8 @@ impl CollisionModel {
             spheres: Vec::new(),
             pair_levels,
             fast: None,
+            proxy: None,
+            covering: None,
         }
     }
 
@@ -213,13 +229,20 @@ impl CollisionModel {
     /// diameter of its bounding ball), [`Contact`]'s `link` is the link index
     /// ([`Self::link_name`]).
     pub fn from_robot(robot: &RobotModel, spheres: &[Sphere], clearance: Real, self_collision: bool) -> Self {
-        let bodies = RobotBodies::new(robot, self_collision);
+        Self::from_bodies(RobotBodies::new(robot, self_collision), spheres, clearance)
+    }
+
+    /// [`Self::from_robot`] of a robot's bodies as they are laid out; a mesh robot's covering
+    /// balls ([`Covering`]) get a model of their own ([`Self::covering_model`]).
+    fn from_bodies(bodies: RobotBodies, spheres: &[Sphere], clearance: Real) -> Self {
         let capsules =
             bodies.bodies.iter().enumerate().map(|(b, x)| CapsuleSpec { segment: b, length: 2.0 * x.radius }).collect();
         let pair_levels = bodies.pairs.iter().map(|&(i, j)| (bodies.bodies[i].frame, j)).collect();
         let fast = bodies
             .all_balls()
             .then(|| Arc::new(FastScene::new(spheres, &Solids::default(), clearance, SOLID_CLEARANCE_CAP)));
+        let covering = Covering::of(&bodies).map(Arc::new);
+        let proxy = covering.as_ref().map(|c| Arc::new(Self::from_bodies(c.balls.clone(), spheres, clearance)));
         Self {
             rows: Vec::new(),
             convention: DhConvention::Standard,
@@ -235,7 +258,16 @@ impl CollisionModel {
             spheres: spheres.to_vec(),
             pair_levels,
             fast,
+            proxy,
+            covering,
         }
+    }
+
+    /// For a mesh robot, the model of its covering balls: a ball robot on the same chain,
+    /// links and checked pairs, among the same obstacles, whose bodies contain this model's.
+    /// A configuration or motion free in it is free here.
+    pub fn covering_model(&self) -> Option<&CollisionModel> {
+        self.proxy.as_deref()
     }
 
     /// A D-H model's convention, `(a, d)` per row and tool offset length (mm), for its bound.
@@ -279,6 +311,9 @@ impl CollisionModel {
     /// The same model among `solids` too (their [`Solids::sphere_index`] also renames the
     /// spheres of [`Contact::Sphere`] to their request indices).
     pub fn with_solids(mut self, solids: Solids) -> Self {
+        if let Some(p) = self.proxy.take() {
+            self.proxy = Some(Arc::new(Arc::unwrap_or_clone(p).with_solids(solids.clone())));
+        }
         self.solids = solids;
         if self.fast.is_some() {
             self.fast =
@@ -290,6 +325,7 @@ impl CollisionModel {
     /// The same model keeping `extra` (mm) more from every obstacle (self pairs unchanged).
     pub fn with_extra_clearance(&self, extra: Real) -> Self {
         let mut out = self.clone();
+        out.proxy = self.proxy.as_ref().map(|p| Arc::new(p.with_extra_clearance(extra)));
         out.clearance += extra;
         out.reach.iter_mut().for_each(|r| *r += extra);
         if out.fast.is_some() {
@@ -304,6 +340,14 @@ impl CollisionModel {
     pub fn is_free(&self, q: &[Real], pts: &mut Vec<Vector>) -> bool {
         if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
             return r.fast_is_free(q, fast, &self.solids);
+        }
+        if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
+            if proxy.is_free(q, pts) {
+                return true;
+            }
+            let mut c = Clearances::default();
+            self.covered_clearances(r, proxy, covering, q, pts, &mut c, 0.0);
+            return c.min() > 0.0;
         }
         let mut c = Clearances::default();
         self.clearances_into(q, pts, &mut c);
@@ -382,6 +426,9 @@ impl CollisionModel {
         if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
             return r.fast_clearances(q, pts, fast, &self.solids, &mut out.capsule, &mut out.pair);
         }
+        if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
+            return self.covered_clearances(r, proxy, covering, q, pts, out, EXACT_BELOW_MM);
+        }
         if let Some(r) = &self.robot {
             let (spheres, solids, c) = (&self.spheres, &self.solids, self.clearance);
             return r.clearances_into(q, pts, spheres, solids, c, SOLID_CLEARANCE_CAP, &mut out.capsule, &mut out.pair);
@@ -408,6 +455,49 @@ impl CollisionModel {
             let d = distance_segment_segment(&Default::default(), &sa, &sb);
             out.pair.push(d - 2.0 * self.link_radius);
         }
+    }
+
+    /// A mesh robot's clearances for `q` (rad) into `out`: its balls' lower bounds, measured
+    /// exactly where they are at most `below` (mm).
+    #[allow(clippy::too_many_arguments)]
+    fn covered_clearances(
+        &self,
+        r: &RobotBodies,
+        proxy: &CollisionModel,
+        covering: &Covering,
+        q: &[Real],
+        pts: &mut Vec<Vector>,
+        out: &mut Clearances,
+        below: Real,
+    ) {
+        BALL_CLEARANCES.with_borrow_mut(|balls| {
+            proxy.clearances_into(q, pts, balls);
+            covering.lower_bounds(
+                &balls.capsule,
+                &balls.pair,
+                r.bodies.len(),
+                r.pairs.len(),
+                &mut out.capsule,
+                &mut out.pair,
+            );
+        });
+        let (spheres, solids, c) = (&self.spheres, &self.solids, self.clearance);
+        r.refine_clearances(q, spheres, solids, c, SOLID_CLEARANCE_CAP, below, &mut out.capsule, &mut out.pair);
+    }
+
+    /// A lower bound of the smallest signed distance of `q` (rad, mm, less the clearance; self
+    /// pairs included), `None` when there is nothing to hit: [`Self::closest_contact`]'s
+    /// distance, or for a mesh robot its balls' bound, measured exactly below
+    /// [`EXACT_BELOW_MM`].
+    pub fn distance_lower_bound(&self, q: &[Real]) -> Option<Real> {
+        if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
+            let mut pts = Vec::new();
+            let mut c = Clearances::default();
+            self.covered_clearances(r, proxy, covering, q, &mut pts, &mut c, EXACT_BELOW_MM);
+            let min = c.min();
+            return (!c.capsule.is_empty() || !c.pair.is_empty()).then_some(min).filter(|m| m.is_finite());
+        }
+        self.closest_contact(q).map(|c| c.distance())
     }
 
     /// The closest contact of configuration `q` (rad), or `None` when there is nothing to hit.

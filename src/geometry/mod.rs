@@ -1,6 +1,7 @@
 //! Shapes and exact distance queries: segments against spheres, link capsules against spheres,
 //! and every other obstacle shape (box, cylinder, capsule, convex, mesh) on parry3d.
 
+pub mod ball_cover;
 pub mod error;
 pub mod mesh;
 pub mod obstacle;

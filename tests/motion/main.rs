@@ -5,6 +5,7 @@ mod dh_support;
 mod robot_support;
 
 mod arm;
+mod ball_cover;
 mod certificate;
 mod jerk;
 mod jerk_blend;

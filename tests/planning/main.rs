@@ -10,6 +10,7 @@ mod bench_runner;
 mod bvh_equivalence;
 mod contract;
 mod execute;
+mod mbm_mesh;
 mod mbm_public;
 mod quality;
 mod refine;
