@@ -437,6 +437,49 @@ impl RobotBodies {
         }
     }
 
+    /// The smallest exact signed distance (mm, as [`Self::closest`] measures it) of `q` (rad),
+    /// given lower bounds of every body's clearance `body_lower` and of every pair's distance
+    /// `pair_lower`: bodies and pairs are measured nearest bound first, until the next bound
+    /// is no smaller than the smallest distance measured.
+    #[allow(clippy::too_many_arguments)]
+    pub fn smallest_distance(
+        &self,
+        q: &[Real],
+        spheres: &[Sphere],
+        solids: &Solids,
+        clearance: Real,
+        cap: Real,
+        body_lower: &[Real],
+        pair_lower: &[Real],
+    ) -> Real {
+        let mut order: Vec<(Real, usize)> = body_lower
+            .iter()
+            .copied()
+            .enumerate()
+            .map(|(i, d)| (d, i))
+            .chain(pair_lower.iter().copied().enumerate().map(|(k, d)| (d, body_lower.len() + k)))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut frames = [Frame::identity(); MAX_FRAMES];
+        self.frames(q, &mut frames);
+        let mut placed = Vec::with_capacity(self.bodies.len());
+        self.place(&frames, &mut placed);
+        let mut best = Real::INFINITY;
+        for (lower, k) in order {
+            if lower >= best {
+                break;
+            }
+            let d = match k.checked_sub(body_lower.len()) {
+                None => self
+                    .obstacle_distance(k, &placed[k], spheres, solids, clearance, cap)
+                    .map_or(Real::INFINITY, |(d, _)| d),
+                Some(pair) => self.pair_distance(pair, &placed),
+            };
+            best = best.min(d);
+        }
+        best
+    }
+
     /// The closest obstacle contact `(body, distance, obstacle)` and the closest self pair
     /// `(pair, distance)` of `q` (rad).
     pub fn closest(

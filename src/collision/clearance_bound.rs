@@ -7,9 +7,7 @@
 //! and `c(t) ≥ max(c_a − t M, c_b − (1 − t) M) ≥ (c_a + c_b − M) / 2`. The interval with the
 //! smallest such bound is split at its middle (measured there) until every bound is within
 //! [`TOLERANCE_MM`] of the smallest clearance measured, or [`MAX_SPLITS`] splits were made; the
-//! smallest bound left is the answer, never above the true minimum. The measured clearances
-//! may themselves be lower bounds (a mesh robot's balls far from everything,
-//! [`CollisionModel::distance_lower_bound`]): the argument holds for any lower bound.
+//! smallest bound left is the answer, never above the true minimum.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -57,7 +55,7 @@ fn interval_bound(c: (Real, Real), m: Real) -> Real {
 /// A lower bound (mm) on the clearance of `model` along the straight joint motions between
 /// consecutive `joints` (rad); `None` when the model has nothing to measure.
 pub fn min_clearance_bound(model: &CollisionModel, joints: &[Vec<Real>]) -> Option<Real> {
-    let clearance = |q: &[Real]| model.distance_lower_bound(q);
+    let clearance = |q: &[Real]| model.smallest_distance(q);
     let at_waypoints: Vec<Real> = joints.iter().map(|q| clearance(q)).collect::<Option<_>>()?;
     let mut measured = at_waypoints.iter().copied().fold(Real::INFINITY, Real::min);
     let bound = MotionBound::for_model(model);

@@ -485,17 +485,27 @@ impl CollisionModel {
         r.refine_clearances(q, spheres, solids, c, SOLID_CLEARANCE_CAP, below, &mut out.capsule, &mut out.pair);
     }
 
-    /// A lower bound of the smallest signed distance of `q` (rad, mm, less the clearance; self
-    /// pairs included), `None` when there is nothing to hit: [`Self::closest_contact`]'s
-    /// distance, or for a mesh robot its balls' bound, measured exactly below
-    /// [`EXACT_BELOW_MM`].
-    pub fn distance_lower_bound(&self, q: &[Real]) -> Option<Real> {
+    /// The smallest signed distance of `q` (rad, mm, less the clearance; self pairs included),
+    /// `None` when there is nothing to hit: [`Self::closest_contact`]'s distance; for a mesh
+    /// robot measured exactly on only the bodies and pairs whose balls' bound may be smallest.
+    pub fn smallest_distance(&self, q: &[Real]) -> Option<Real> {
         if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
             let mut pts = Vec::new();
             let mut c = Clearances::default();
-            self.covered_clearances(r, proxy, covering, q, &mut pts, &mut c, EXACT_BELOW_MM);
-            let min = c.min();
-            return (!c.capsule.is_empty() || !c.pair.is_empty()).then_some(min).filter(|m| m.is_finite());
+            BALL_CLEARANCES.with_borrow_mut(|balls| {
+                proxy.clearances_into(q, &mut pts, balls);
+                covering.lower_bounds(
+                    &balls.capsule,
+                    &balls.pair,
+                    r.bodies.len(),
+                    r.pairs.len(),
+                    &mut c.capsule,
+                    &mut c.pair,
+                );
+            });
+            let (spheres, solids, cl) = (&self.spheres, &self.solids, self.clearance);
+            let d = r.smallest_distance(q, spheres, solids, cl, SOLID_CLEARANCE_CAP, &c.capsule, &c.pair);
+            return d.is_finite().then_some(d);
         }
         self.closest_contact(q).map(|c| c.distance())
     }
