@@ -80,12 +80,12 @@ fn hull_margin(
     for (l, hull) in hulls.iter().enumerate() {
         let Some(hull) = hull else { continue };
         for (shape, at) in solids {
-            min = min.min(query::distance(&poses[l], hull, at, shape.as_ref()).unwrap());
+            min = min.min(query::distance(&poses[l], hull, at, shape.as_ref()).unwrap().distance);
         }
     }
     for &(a, b) in pairs {
         if let (Some(ha), Some(hb)) = (&hulls[a], &hulls[b]) {
-            min = min.min(query::distance(&poses[a], ha, &poses[b], hb).unwrap());
+            min = min.min(query::distance(&poses[a], ha, &poses[b], hb).unwrap().distance);
         }
     }
     min
