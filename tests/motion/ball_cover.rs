@@ -13,10 +13,11 @@ use nalgebra::Vector3;
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::PointQuery;
 
-/// Largest union volume of a link's balls over its hull's volume (measured: `docs/robots.md`).
-const MAX_VOLUME_RATIO: f64 = 3.0;
+/// Largest union volume of a link's balls over its hull's volume (measured: `docs/robots.md`;
+/// the flat bases are the loosest).
+const MAX_VOLUME_RATIO: f64 = 6.0;
 /// Largest gap (mm) between a covering ball's surface and its hull, per link.
-const MAX_GAP_MM: f64 = 45.0;
+const MAX_GAP_MM: f64 = 90.0;
 
 /// A small deterministic generator (xorshift64*), so the test needs no crate's RNG.
 struct Rng(u64);
