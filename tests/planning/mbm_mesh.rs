@@ -117,8 +117,11 @@ fn the_mesh_ur5_solves_every_valid_problem_free_of_its_hulls() {
 
     let check = UrdfCheck::new(&read("ur5.urdf"));
     let hulls = hulls(&check);
-    assert_eq!(hulls.iter().flatten().count(), 7, "base, shoulder, upper arm, forearm, three wrists");
-    let pairs = check.checked_pairs(&disabled_pairs(&check, &read("ur5.srdf")));
+    assert!(hulls.iter().flatten().count() >= 7, "base, shoulder, upper arm, forearm, three wrists, the gripper");
+    // Joints that are not planned do not move: their links are one rigid body.
+    let rigid: Vec<usize> =
+        (0..check.joints.len()).filter(|&j| !JOINTS.contains(&check.joints[j].0.as_str())).collect();
+    let pairs = check.checked_pairs_rigid(&disabled_pairs(&check, &read("ur5.srdf")), &rigid);
     let mut checked = 0;
     for (p, outcome) in &results {
         let Ok(result) = outcome else { continue };

@@ -79,7 +79,7 @@ pub fn numbers(v: &Value) -> Vec<f64> {
 }
 
 /// `xyz` and `rpy` as an isometry in mm, from the URDF definition `Rz(y) Ry(p) Rx(r)`.
-fn origin(node: roxmltree::Node<'_, '_>) -> Isometry3<f64> {
+pub fn origin(node: roxmltree::Node<'_, '_>) -> Isometry3<f64> {
     let read = |attr: &str| -> Vector3<f64> {
         node.children()
             .find(|c| c.has_tag_name("origin"))
