@@ -67,6 +67,14 @@ pub struct RobotBodies {
     /// Per chain joint, the longest slide of a prismatic joint within its limits (mm; 0 for a
     /// revolute joint): how much it may lengthen the chain.
     pub travel: Vec<Real>,
+    /// Bodies from this index on are world objects ([`RobotModel::obstacle_pairs`]): fixed in
+    /// the world, checked against links through their pairs, never against the obstacles.
+    pub world_from: usize,
+    /// Pairs from this index on (and pair blocks from [`Self::world_blocks_from`]) are
+    /// link-against-world-object pairs, which keep the obstacle clearance.
+    pub world_pairs_from: usize,
+    /// First pair block of the link-against-world-object pairs.
+    pub world_blocks_from: usize,
     /// For a mesh robot, every body's balls ([`Self::collision_balls`]); empty otherwise.
     pub covers: Vec<CollisionBall>,
 }
@@ -190,6 +198,7 @@ impl RobotBodies {
             }
         }
         let link_pairs: &[(usize, usize)] = if self_collision { &robot.self_pairs } else { &[] };
+        let world_pairs = &robot.obstacle_pairs;
         let travel = robot
             .chain
             .joints
@@ -203,17 +212,19 @@ impl RobotBodies {
             })
             .collect();
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
-        Self::from_parts(robot.chain.clone(), link_names, bodies, link_pairs, travel)
+        Self::from_parts(robot.chain.clone(), link_names, bodies, link_pairs, world_pairs, travel)
     }
 
     /// The bodies `bodies` (in link order) on `chain`, checked against each other on the link
-    /// pairs `link_pairs`; `travel` as [`Self::travel`]. A robot with a convex hull among its
+    /// pairs `link_pairs`, and links against world objects on `world_pairs` (link, world
+    /// object's link; [`RobotModel::obstacle_pairs`]); `travel` as [`Self::travel`]. A robot with a convex hull among its
     /// bodies also gets its covering balls ([`Self::collision_balls`]).
     pub fn from_parts(
         chain: crate::kinematics::KinematicChain,
         link_names: Vec<String>,
         bodies: Vec<Body>,
         link_pairs: &[(usize, usize)],
+        world_pairs: &[(usize, usize)],
         travel: Vec<Real>,
     ) -> Self {
         let mut by_link: Vec<Vec<usize>> = vec![Vec::new(); link_names.len()];
@@ -230,7 +241,11 @@ impl RobotBodies {
         }
         let mut pairs = Vec::new();
         let mut pair_blocks = Vec::new();
-        for &(a, b) in link_pairs {
+        let (mut world_pairs_from, mut world_blocks_from) = (0, 0);
+        for (k, &(a, b)) in link_pairs.iter().chain(world_pairs).enumerate() {
+            if k == link_pairs.len() {
+                (world_pairs_from, world_blocks_from) = (pairs.len(), pair_blocks.len());
+            }
             let (Some(on_a), Some(on_b)) = (by_link.get(a), by_link.get(b)) else { continue };
             let start = pairs.len();
             for &i in on_a {
@@ -243,10 +258,29 @@ impl RobotBodies {
                 pair_blocks.push(PairBlock { a: group_of[a], b: group_of[b], start, end: pairs.len(), inset });
             }
         }
+        if world_pairs.is_empty() {
+            (world_pairs_from, world_blocks_from) = (pairs.len(), pair_blocks.len());
+        }
+        let world_link = world_pairs.iter().map(|p| p.1).min().unwrap_or(usize::MAX);
+        let world_from = bodies.iter().position(|b| b.link >= world_link).unwrap_or(bodies.len());
         let group_balls = groups.iter().map(|&(s, e)| group_ball(&bodies[s..e])).collect();
         let pair_insets = pairs.iter().map(|&(i, j)| bodies[i].self_inset + bodies[j].self_inset).collect();
         let covers = cover_bodies(&bodies);
-        Self { travel, chain, link_names, bodies, pairs, groups, group_balls, pair_insets, pair_blocks, covers }
+        Self {
+            travel,
+            chain,
+            link_names,
+            bodies,
+            pairs,
+            groups,
+            group_balls,
+            pair_insets,
+            pair_blocks,
+            world_from,
+            world_pairs_from,
+            world_blocks_from,
+            covers,
+        }
     }
 
     /// Every ball of the robot for sphere checks, in body order: a ball body itself
@@ -278,6 +312,20 @@ impl RobotBodies {
     pub fn link_pairs(&self) -> Vec<(usize, usize)> {
         let link = |g: usize| self.groups.get(g).map_or(usize::MAX, |&(s, _)| self.bodies[s].link);
         self.pair_blocks.iter().map(|b| (link(b.a), link(b.b))).collect()
+    }
+
+    /// Keeps `clearance` (mm) between the links and the world objects of their pairs, as from
+    /// every obstacle: their pairs' insets become `-clearance`.
+    pub fn set_world_clearance(&mut self, clearance: Real) {
+        self.pair_insets[self.world_pairs_from..].fill(-clearance);
+        for block in &mut self.pair_blocks[self.world_blocks_from..] {
+            block.inset = -clearance;
+        }
+    }
+
+    /// True when body `i` is a world object (checked through its pairs only).
+    pub fn is_world(&self, i: usize) -> bool {
+        i >= self.world_from
     }
 
     /// Number of planned variables of the chain.
@@ -369,7 +417,7 @@ impl RobotBodies {
                 shape_distance(&pose(&placed[i]), a.shape.as_ref(), &pose(&placed[j]), b.shape.as_ref())
             }
         };
-        d + a.self_inset + b.self_inset
+        d + self.pair_insets[k]
     }
 
     /// Per-body obstacle clearances and per-pair self distances for `q` (rad), mm; `pts` gets
@@ -395,7 +443,11 @@ impl RobotBodies {
         self.place(&frames, &mut placed);
         body_out.clear();
         for (i, p) in placed.iter().enumerate() {
-            let d = self.obstacle_distance(i, p, spheres, solids, clearance, cap).map_or(Real::INFINITY, |(d, _)| d);
+            let d = if self.is_world(i) {
+                Real::INFINITY
+            } else {
+                self.obstacle_distance(i, p, spheres, solids, clearance, cap).map_or(Real::INFINITY, |(d, _)| d)
+            };
             body_out.push(d);
         }
         pair_out.clear();
@@ -495,7 +547,7 @@ impl RobotBodies {
         let mut placed = Vec::with_capacity(self.bodies.len());
         self.place(&frames, &mut placed);
         let mut obstacle: Option<(usize, Real, usize)> = None;
-        for (i, p) in placed.iter().enumerate() {
+        for (i, p) in placed.iter().enumerate().take(self.world_from) {
             if let Some((d, k)) = self.obstacle_distance(i, p, spheres, solids, clearance, cap)
                 && obstacle.is_none_or(|(_, x, _)| d < x)
             {

@@ -30,9 +30,11 @@ pub struct Covering {
 }
 
 impl Covering {
-    /// The covering of `bodies`, `None` when the robot has no covering balls (no hull).
+    /// The covering of `bodies`, `None` when the robot has no covering balls (no hull) or has
+    /// world objects among its bodies.
     pub fn of(bodies: &RobotBodies) -> Option<Self> {
-        if bodies.covers.is_empty() {
+        // World objects among the bodies (attached objects) keep the exact path.
+        if bodies.covers.is_empty() || bodies.world_from < bodies.bodies.len() {
             return None;
         }
         let mut ball_bodies = Vec::with_capacity(bodies.covers.len());
@@ -56,6 +58,7 @@ impl Covering {
             bodies.link_names.clone(),
             ball_bodies,
             &bodies.link_pairs(),
+            &[],
             bodies.travel.clone(),
         );
         let index: HashMap<(usize, usize), usize> = bodies.pairs.iter().enumerate().map(|(k, &p)| (p, k)).collect();

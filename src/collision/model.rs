@@ -229,20 +229,34 @@ impl CollisionModel {
     /// diameter of its bounding ball), [`Contact`]'s `link` is the link index
     /// ([`Self::link_name`]).
     pub fn from_robot(robot: &RobotModel, spheres: &[Sphere], clearance: Real, self_collision: bool) -> Self {
-        Self::from_bodies(RobotBodies::new(robot, self_collision), spheres, clearance)
+        Self::from_robot_among(robot, spheres, Solids::default(), clearance, self_collision)
     }
 
-    /// [`Self::from_robot`] of a robot's bodies as they are laid out; a mesh robot's covering
-    /// balls ([`Covering`]) get a model of their own ([`Self::covering_model`]).
-    fn from_bodies(bodies: RobotBodies, spheres: &[Sphere], clearance: Real) -> Self {
+    /// [`Self::from_robot`] among `solids` too, as [`Self::with_solids`] makes it, with the fast
+    /// scene built once.
+    pub fn from_robot_among(
+        robot: &RobotModel,
+        spheres: &[Sphere],
+        solids: Solids,
+        clearance: Real,
+        self_collision: bool,
+    ) -> Self {
+        let mut bodies = RobotBodies::new(robot, self_collision);
+        bodies.set_world_clearance(clearance);
+        Self::from_bodies(bodies, spheres, solids, clearance)
+    }
+
+    /// [`Self::from_robot_among`] of a robot's bodies as they are laid out; a mesh robot's
+    /// covering balls ([`Covering`]) get a model of their own ([`Self::covering_model`]).
+    fn from_bodies(bodies: RobotBodies, spheres: &[Sphere], solids: Solids, clearance: Real) -> Self {
         let capsules =
             bodies.bodies.iter().enumerate().map(|(b, x)| CapsuleSpec { segment: b, length: 2.0 * x.radius }).collect();
         let pair_levels = bodies.pairs.iter().map(|&(i, j)| (bodies.bodies[i].frame, j)).collect();
-        let fast = bodies
-            .all_balls()
-            .then(|| Arc::new(FastScene::new(spheres, &Solids::default(), clearance, SOLID_CLEARANCE_CAP)));
+        let fast =
+            bodies.all_balls().then(|| Arc::new(FastScene::new(spheres, &solids, clearance, SOLID_CLEARANCE_CAP)));
         let covering = Covering::of(&bodies).map(Arc::new);
-        let proxy = covering.as_ref().map(|c| Arc::new(Self::from_bodies(c.balls.clone(), spheres, clearance)));
+        let proxy =
+            covering.as_ref().map(|c| Arc::new(Self::from_bodies(c.balls.clone(), spheres, solids.clone(), clearance)));
         Self {
             rows: Vec::new(),
             convention: DhConvention::Standard,
@@ -252,7 +266,7 @@ impl CollisionModel {
             centers: Vec::new(),
             reach: Vec::new(),
             link_radius: 0.0,
-            solids: Solids::default(),
+            solids,
             clearance,
             robot: Some(Arc::new(bodies)),
             spheres: spheres.to_vec(),
@@ -322,12 +336,20 @@ impl CollisionModel {
         self
     }
 
-    /// The same model keeping `extra` (mm) more from every obstacle (self pairs unchanged).
+    /// The same model keeping `extra` (mm) more from every obstacle, world objects of the
+    /// allowed-collision matrix included (self pairs unchanged).
     pub fn with_extra_clearance(&self, extra: Real) -> Self {
         let mut out = self.clone();
         out.proxy = self.proxy.as_ref().map(|p| Arc::new(p.with_extra_clearance(extra)));
         out.clearance += extra;
         out.reach.iter_mut().for_each(|r| *r += extra);
+        if let Some(r) = &out.robot
+            && r.world_pairs_from < r.pairs.len()
+        {
+            let mut bodies = RobotBodies::clone(r);
+            bodies.set_world_clearance(out.clearance);
+            out.robot = Some(Arc::new(bodies));
+        }
         if out.fast.is_some() {
             out.fast = Some(Arc::new(FastScene::new(&out.spheres, &out.solids, out.clearance, SOLID_CLEARANCE_CAP)));
         }

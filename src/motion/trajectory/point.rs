@@ -1,10 +1,12 @@
-//! The trajectory a robot cell executes, in the ROS `trajectory_msgs/JointTrajectory` layout.
+//! One owned sample of a trajectory.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::math::Real;
 
+// Owned: a timing's state at one instant, and the schema of every element of
+// `Trajectory::points` (whose samples are stored flat).
 /// One sample of the trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct TrajectoryPoint {
@@ -24,19 +26,4 @@ impl TrajectoryPoint {
         let zeros = vec![0.0; positions.len()];
         Self { time_from_start: t, positions: positions.to_vec(), velocities: zeros.clone(), accelerations: zeros }
     }
-}
-
-/// A time-parameterised joint trajectory, starting and ending at rest.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct Trajectory {
-    /// Joint names, in the order of every vector below.
-    pub joint_names: Vec<String>,
-    /// Samples every `dt` seconds, plus the final one.
-    pub points: Vec<TrajectoryPoint>,
-    /// Total duration (s).
-    pub duration: Real,
-    /// Smallest distance from any link body to any obstacle surface at the trajectory's
-    /// samples, less the clearance (mm): a sampled value (`path.min_clearance` is the bound);
-    /// `null` when there is no obstacle.
-    pub min_clearance: Option<Real>,
 }
