@@ -38,17 +38,23 @@ fn hulls(check: &UrdfCheck) -> Vec<Option<ConvexPolyhedron>> {
     let mut out: Vec<Option<ConvexPolyhedron>> = (0..check.links.len()).map(|_| None).collect();
     for link in doc.root_element().children().filter(|n| n.has_tag_name("link")) {
         let Some(collision) = link.children().find(|n| n.has_tag_name("collision")) else { continue };
-        assert!(
-            !collision.children().any(|n| n.has_tag_name("origin")),
-            "the UR5's collision meshes sit at the link frame"
-        );
-        let mesh = collision.descendants().find(|n| n.has_tag_name("mesh")).unwrap();
-        assert!(mesh.attribute("scale").is_none());
+        let Some(mesh) = collision.descendants().find(|n| n.has_tag_name("mesh")) else { continue };
+        let scale: Vec<f64> = mesh
+            .attribute("scale")
+            .map_or(vec![1.0; 3], |t| t.split_whitespace().map(|x| x.parse().unwrap()).collect());
+        let at = robot_support::origin(collision);
         let file = mesh.attribute("filename").unwrap().trim_start_matches("package://");
         let stl = eyrie::kinematics::robot::stl::parse(&std::fs::read(Path::new(MBM).join(file)).unwrap()).unwrap();
-        // STL in metres, the check in mm.
-        let points: Vec<Vector> =
-            stl.vertices.iter().map(|v| Vector::new(v[0] * 1000.0, v[1] * 1000.0, v[2] * 1000.0)).collect();
+        // STL in metres, the check in mm, in the link frame.
+        let points: Vec<Vector> = stl
+            .vertices
+            .iter()
+            .map(|v| {
+                let p =
+                    at * nalgebra::Point3::new(v[0] * scale[0], v[1] * scale[1], v[2] * scale[2]).map(|x| x * 1000.0);
+                Vector::new(p.x, p.y, p.z)
+            })
+            .collect();
         out[check.link(link.attribute("name").unwrap())] = ConvexPolyhedron::from_convex_hull(&points);
     }
     out
