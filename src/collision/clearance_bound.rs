@@ -55,7 +55,7 @@ fn interval_bound(c: (Real, Real), m: Real) -> Real {
 /// A lower bound (mm) on the clearance of `model` along the straight joint motions between
 /// consecutive `joints` (rad); `None` when the model has nothing to measure.
 pub fn min_clearance_bound(model: &CollisionModel, joints: &[Vec<Real>]) -> Option<Real> {
-    let clearance = |q: &[Real]| model.closest_contact(q).map(|c| c.distance());
+    let clearance = |q: &[Real]| model.smallest_distance(q);
     let at_waypoints: Vec<Real> = joints.iter().map(|q| clearance(q)).collect::<Option<_>>()?;
     let mut measured = at_waypoints.iter().copied().fold(Real::INFINITY, Real::min);
     let bound = MotionBound::for_model(model);
