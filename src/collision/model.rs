@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use crate::collision::bodies::RobotBodies;
 use crate::collision::covering::Covering;
-use crate::collision::fast::FastScene;
+use crate::collision::fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
 use crate::geometry::{RobotBody, Solids, Sphere};
 use crate::kinematics::{ArmSpec, DhConvention, RobotModel};
 use crate::math::Real;
@@ -528,6 +528,20 @@ impl CollisionModel {
             let (spheres, solids, cl) = (&self.spheres, &self.solids, self.clearance);
             let d = r.smallest_distance(q, spheres, solids, cl, SOLID_CLEARANCE_CAP, &c.capsule, &c.pair);
             return d.is_finite().then_some(d);
+        }
+        if let (Some(_), Some(_)) = (&self.robot, &self.fast) {
+            // A ball robot's fast clearances are exact below the culling gaps (a culled solid
+            // or link pair stands in with its gap, at least that far), so a smallest value
+            // below them is the exact smallest distance, at a fraction of the general query.
+            let exact_below = (FAR_GAP - self.clearance).min(SELF_FAR_GAP);
+            let mut pts = Vec::new();
+            let smallest = BALL_CLEARANCES.with_borrow_mut(|c| {
+                self.clearances_into(q, &mut pts, c);
+                c.min()
+            });
+            if smallest < exact_below {
+                return Some(smallest);
+            }
         }
         self.closest_contact(q).map(|c| c.distance())
     }
