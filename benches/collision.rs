@@ -13,6 +13,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use eyrie::collision::certificate::{MotionBound, Scratch, certify_edge, certify_path};
 use eyrie::collision::model::{Clearances, CollisionModel};
 use eyrie::collision::polyline::certify_polyline;
+use eyrie::collision::precheck::{PrecheckScratch, swept_free};
 use eyrie::kinematics::{ArmInput, UrdfArm};
 use eyrie::pipeline::validate::validate;
 use eyrie::pipeline::{Endpoint, PlanRequest};
@@ -72,6 +73,25 @@ fn benches(c: &mut Criterion) {
     c.bench_function("collision/is_free, UR5 spheres, bookshelf, start (free)", |b| {
         b.iter(|| model.is_free(black_box(&start), &mut pts))
     });
+    let core = model.batch().expect("the batched core applies to the UR5 spheres among boxes");
+    c.bench_function("batch/verdict, UR5 spheres, bookshelf, start (free)", |b| {
+        b.iter(|| core.verdict(black_box(&start)))
+    });
+    c.bench_function("batch/verdict, UR5 spheres, bookshelf (64 configs along start-goal)", |b| {
+        b.iter(|| {
+            i = (i + 1) % qs.len();
+            core.verdict(black_box(&qs[i]))
+        })
+    });
+    let eight: Vec<&[f64]> = qs[..8].iter().map(Vec::as_slice).collect();
+    let near_start: Vec<Vec<f64>> = (0..8).map(|k| start.iter().map(|a| a + 0.01 * k as f64).collect()).collect();
+    let near_start: Vec<&[f64]> = near_start.iter().map(Vec::as_slice).collect();
+    c.bench_function("batch/verdicts of 8, UR5 spheres, bookshelf, near the start (free)", |b| {
+        b.iter(|| core.verdicts(black_box(&near_start)))
+    });
+    c.bench_function("batch/verdicts of 8, UR5 spheres, bookshelf, first 8 along start-goal", |b| {
+        b.iter(|| core.verdicts(black_box(&eight)))
+    });
     let mut out = Clearances::default();
     c.bench_function("collision/clearances_into, UR5 spheres, bookshelf, start", |b| {
         b.iter(|| model.clearances_into(black_box(&start), &mut pts, &mut out))
@@ -84,6 +104,16 @@ fn benches(c: &mut Criterion) {
     eprintln!("short edge: {check:?}");
     c.bench_function("certificate/certify_edge, UR5 spheres, bookshelf, 0.05 rad/joint", |b| {
         b.iter(|| certify_edge(&model, &bound, black_box(&start), black_box(&near), &mut scratch))
+    });
+    // One 0.5 rad edge from the start (Euclidean joint norm), by the batched sweep.
+    let half: Vec<f64> = start.iter().map(|a| a + 0.5 / (start.len() as f64).sqrt()).collect();
+    let mut pre = PrecheckScratch::default();
+    eprintln!("0.5 rad edge, batched sweep: {:?}", swept_free(&model, &bound, &start, &half, &mut pre));
+    c.bench_function("batch/swept_free, UR5 spheres, bookshelf, 0.5 rad edge", |b| {
+        b.iter(|| swept_free(&model, &bound, black_box(&start), black_box(&half), &mut pre))
+    });
+    c.bench_function("certificate/certify_edge, UR5 spheres, bookshelf, 0.5 rad edge", |b| {
+        b.iter(|| certify_edge(&model, &bound, black_box(&start), black_box(&half), &mut scratch))
     });
     let mid: Vec<f64> = start.iter().zip(&goal).map(|(a, b)| a + 0.25 * (b - a)).collect();
     let check = certify_edge(&model, &bound, &start, &mid, &mut scratch);

@@ -38,6 +38,7 @@
 
 use parry3d_f64::math::Vector;
 
+use crate::collision::batch::edge::SweepRates;
 use crate::collision::bodies::RobotBodies;
 use crate::collision::model::{Clearances, CollisionModel};
 use crate::kinematics::robot::chain::MM_PER_M;
@@ -63,6 +64,8 @@ pub struct MotionBound {
     /// 0 for the joints that do not count), flat, `dof` per pair.
     pair_levels: Vec<(usize, usize)>,
     pair_rates: Vec<Real>,
+    /// The rates laid out for the batched sweep, when the model has a batched core.
+    sweep: Option<SweepRates>,
 }
 
 impl MotionBound {
@@ -93,7 +96,7 @@ impl MotionBound {
         let per_segment = (0..lengths.len())
             .map(|s| first_moved.iter().map(|&f| if s >= f { lengths[f..=s].iter().sum() } else { 0.0 }).collect())
             .collect();
-        Self { per_segment, first_moved, general: false, pair_levels: Vec::new(), pair_rates: Vec::new() }
+        Self { per_segment, first_moved, general: false, pair_levels: Vec::new(), pair_rates: Vec::new(), sweep: None }
     }
 
     /// The bounds of `model`'s bodies: [`Self::new`] for a D-H capsule model (bit for bit),
@@ -115,7 +118,38 @@ impl MotionBound {
                 bound.first_moved.iter().zip(rates).map(move |(f, r)| if *f > level { *r } else { 0.0 })
             })
             .collect();
+        bound.sweep = model.batch().map(|core| bound.sweep_rates_of(&core.layout));
         bound
+    }
+
+    /// Per link group and per self-pair block of `layout`, per joint, the largest rate of
+    /// their balls (pairs): the rates of [`crate::collision::batch::edge::sweep`].
+    fn sweep_rates_of(&self, layout: &crate::collision::batch::layout::Layout) -> SweepRates {
+        let n = self.first_moved.len();
+        let largest = |rows: &mut dyn Iterator<Item = &[Real]>| {
+            let mut out = vec![0.0; n];
+            for r in rows {
+                out.iter_mut().zip(r).for_each(|(o, x)| *o = Real::max(*o, *x));
+            }
+            out
+        };
+        let group = layout
+            .groups
+            .iter()
+            .flat_map(|g| largest(&mut (g.start..g.end).map(|b| self.per_segment[b].as_slice())))
+            .collect();
+        let block = layout
+            .blocks
+            .iter()
+            .flat_map(|b| largest(&mut self.pair_rates[b.start * n..b.end * n].chunks_exact(n.max(1))))
+            .collect();
+        SweepRates { group, block }
+    }
+
+    /// The rates of the batched sweep, when this bound was made by [`Self::for_model`] for a
+    /// model with a batched core.
+    pub fn sweep_rates(&self) -> Option<&SweepRates> {
+        self.sweep.as_ref()
     }
 
     /// Per self pair of `model` (in order), per joint, the rate of [`Self::relative_movement`]
@@ -186,7 +220,7 @@ impl MotionBound {
         for (i, j) in joints.iter().enumerate() {
             first_moved[j.var] = first_moved[j.var].max(i + 1);
         }
-        Self { per_segment, first_moved, general: true, pair_levels: Vec::new(), pair_rates: Vec::new() }
+        Self { per_segment, first_moved, general: true, pair_levels: Vec::new(), pair_rates: Vec::new(), sweep: None }
     }
 
     /// Bound on how far any point of polyline segment `segment` moves along the straight

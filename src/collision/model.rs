@@ -10,6 +10,7 @@ use parry3d_f64::shape::Segment;
 
 use std::sync::Arc;
 
+use crate::collision::batch::{BatchCore, Verdict};
 use crate::collision::bodies::RobotBodies;
 use crate::collision::fast::FastScene;
 use crate::geometry::{RobotBody, Solids, Sphere};
@@ -105,6 +106,8 @@ pub struct CollisionModel {
     pair_levels: Vec<(usize, usize)>,
     /// The obstacles laid out for the hot loop, when every robot body is a ball.
     fast: Option<Arc<FastScene>>,
+    /// The batched core, when every robot body is a ball and every obstacle analytic.
+    batch: Option<Arc<BatchCore>>,
 }
 
 /// Per-configuration clearances: per capsule (min over spheres) and per self-collision pair (mm).
@@ -192,6 +195,7 @@ impl CollisionModel {
             spheres: Vec::new(),
             pair_levels,
             fast: None,
+            batch: None,
         }
     }
 
@@ -220,6 +224,8 @@ impl CollisionModel {
         let fast = bodies
             .all_balls()
             .then(|| Arc::new(FastScene::new(spheres, &Solids::default(), clearance, SOLID_CLEARANCE_CAP)));
+        let batch =
+            fast.as_ref().and_then(|_| BatchCore::new(&bodies, spheres, &Solids::default(), clearance)).map(Arc::new);
         Self {
             rows: Vec::new(),
             convention: DhConvention::Standard,
@@ -235,6 +241,7 @@ impl CollisionModel {
             spheres: spheres.to_vec(),
             pair_levels,
             fast,
+            batch,
         }
     }
 
@@ -284,7 +291,22 @@ impl CollisionModel {
             self.fast =
                 Some(Arc::new(FastScene::new(&self.spheres, &self.solids, self.clearance, SOLID_CLEARANCE_CAP)));
         }
+        self.rebuild_batch();
         self
+    }
+
+    /// Builds the batched core again for the current obstacles and clearance.
+    fn rebuild_batch(&mut self) {
+        self.batch = match (&self.robot, &self.fast) {
+            (Some(r), Some(_)) => BatchCore::new(r, &self.spheres, &self.solids, self.clearance).map(Arc::new),
+            _ => None,
+        };
+    }
+
+    /// The batched core ([`crate::collision::batch`]), when the robot's bodies are all balls
+    /// and every obstacle is a sphere, box, cylinder or capsule.
+    pub fn batch(&self) -> Option<&BatchCore> {
+        self.batch.as_deref()
     }
 
     /// The same model keeping `extra` (mm) more from every obstacle (self pairs unchanged).
@@ -295,13 +317,27 @@ impl CollisionModel {
         if out.fast.is_some() {
             out.fast = Some(Arc::new(FastScene::new(&out.spheres, &out.solids, out.clearance, SOLID_CLEARANCE_CAP)));
         }
+        out.rebuild_batch();
         out
     }
 
     /// True when configuration `q` (rad) keeps more than the clearance from every obstacle and
-    /// no checked pair overlaps; the sphere-robot hot loop stops at the first hit. `pts` is
-    /// scratch.
+    /// no checked pair overlaps; the sphere-robot hot loop stops at the first hit. The batched
+    /// core answers first where it applies; within its `f32` tolerance the exact check decides,
+    /// so the verdict is the exact one. `pts` is scratch.
     pub fn is_free(&self, q: &[Real], pts: &mut Vec<Vector>) -> bool {
+        if let Some(core) = &self.batch {
+            match core.verdict(q) {
+                Verdict::Free => return true,
+                Verdict::Hit => return false,
+                Verdict::Near => {}
+            }
+        }
+        self.exact_is_free(q, pts)
+    }
+
+    /// [`Self::is_free`] by the `f64` model alone (the batched core's referee).
+    pub fn exact_is_free(&self, q: &[Real], pts: &mut Vec<Vector>) -> bool {
         if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
             return r.fast_is_free(q, fast, &self.solids);
         }

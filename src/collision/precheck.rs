@@ -10,6 +10,8 @@
 
 use parry3d_f64::math::Vector;
 
+use super::batch::WIDTH;
+use super::batch::edge::{Sweep, SweepScratch, sweep};
 use super::certificate::{EdgeCheck, MotionBound, Scratch, certify_edge_reusing};
 use crate::collision::model::CollisionModel;
 use crate::math::Real;
@@ -26,7 +28,15 @@ pub struct PrecheckScratch {
     pub certificate: Scratch,
     pts: Vec<Vector>,
     q: Vec<Real>,
+    /// The batched sweep's buffers.
+    sweep: SweepScratch,
+    /// The samples of one batched pre-check, flat.
+    batch: Vec<Real>,
 }
+
+/// The batched sweep's spacings (mm): the largest movement of any ball between samples, first
+/// coarse, then fine where the coarse one came near; after them the exact certificate runs.
+pub const SWEEP_SPACINGS_MM: [Real; 2] = [12.0, 3.0];
 
 /// The fraction of `k`-th sample (1-based) in bit-reversed order: 1/2, 1/4, 3/4, 1/8, …
 pub fn bit_reversed_fraction(k: usize) -> Real {
@@ -48,6 +58,9 @@ pub fn blocked_at_a_sample(
     let n = wanted.saturating_sub(1).min(PRECHECK_MAX_SAMPLES);
     // Round up to a full bit-reversed level so the samples are evenly spread.
     let n = if n == 0 { 0 } else { (n + 1).next_power_of_two() - 1 };
+    if model.batch().is_some() {
+        return blocked_in_batches(model, qa, &dq, n, s);
+    }
     for k in 1..=n {
         let t = bit_reversed_fraction(k);
         s.q.clear();
@@ -57,6 +70,51 @@ pub fn blocked_at_a_sample(
         }
     }
     false
+}
+
+/// [`blocked_at_a_sample`] by the batched core: the same `n` samples, [`WIDTH`] at a time; a
+/// sample within its tolerance is decided by the exact check, so the answer is the same.
+fn blocked_in_batches(model: &CollisionModel, qa: &[Real], dq: &[Real], n: usize, s: &mut PrecheckScratch) -> bool {
+    let Some(core) = model.batch() else { return false };
+    let dof = qa.len();
+    s.batch.clear();
+    for k in 1..=n {
+        let t = bit_reversed_fraction(k);
+        s.batch.extend(qa.iter().zip(dq).map(|(a, d)| a + t * d));
+    }
+    for chunk in s.batch.chunks(WIDTH * dof.max(1)) {
+        let qs: Vec<&[Real]> = chunk.chunks_exact(dof.max(1)).collect();
+        let v = core.verdicts(&qs);
+        if v.hit.iter().take(qs.len()).any(|h| *h) {
+            return true;
+        }
+        for (q, near) in qs.iter().zip(v.near) {
+            if near && !model.exact_is_free(q, &mut s.pts) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// The batched certified sweep of `qa → qb` (rad): `Some(true)` certified free, `Some(false)`
+/// a sample certainly collides, `None` when the sweep proves nothing (or does not apply).
+pub fn swept_free(
+    model: &CollisionModel,
+    bound: &MotionBound,
+    qa: &[Real],
+    qb: &[Real],
+    s: &mut PrecheckScratch,
+) -> Option<bool> {
+    let (core, rates) = (model.batch()?, bound.sweep_rates()?);
+    for spacing in SWEEP_SPACINGS_MM {
+        match sweep(core, rates, qa, qb, spacing, &mut s.sweep) {
+            Sweep::Free(_) => return Some(true),
+            Sweep::Blocked => return Some(false),
+            Sweep::Unknown => {}
+        }
+    }
+    None
 }
 
 /// [`certify_edge_reusing`] after the discrete pre-check: `None` when a sample is in collision
@@ -74,7 +132,8 @@ pub fn certify_edge_prechecked(
     Some(certify_edge_reusing(model, bound, qa, qb, &mut s.certificate))
 }
 
-/// True when the straight motion `qa → qb` (rad) is certified free (pre-checked first).
+/// True when the straight motion `qa → qb` (rad) is certified free: by the batched sweep
+/// ([`swept_free`]) where it decides, else pre-checked and certified.
 pub fn edge_is_free(
     model: &CollisionModel,
     bound: &MotionBound,
@@ -82,6 +141,9 @@ pub fn edge_is_free(
     qb: &[Real],
     s: &mut PrecheckScratch,
 ) -> bool {
+    if let Some(free) = swept_free(model, bound, qa, qb, s) {
+        return free;
+    }
     certify_edge_prechecked(model, bound, qa, qb, s).is_some_and(|c| c.is_free())
 }
 

@@ -60,6 +60,16 @@ impl PointSolid {
         })
     }
 
+    /// The world-to-local rotation, by rows.
+    pub fn rows(&self) -> [[Real; 3]; 3] {
+        self.rows
+    }
+
+    /// The solid's origin in the world (mm).
+    pub fn origin(&self) -> &[Real; 3] {
+        &self.origin
+    }
+
     /// Signed distance from point `p` (mm, world) to the solid's surface, negative inside.
     #[inline]
     pub fn signed_distance(&self, p: [Real; 3]) -> Real {

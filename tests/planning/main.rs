@@ -6,6 +6,7 @@ mod robot_support;
 
 mod ablation;
 mod baselines_paper;
+mod batch_core;
 mod bench_runner;
 mod bvh_equivalence;
 mod contract;
