@@ -5,6 +5,7 @@ mod dh_support;
 mod robot_support;
 
 mod arm;
+mod ball_cover;
 mod certificate;
 mod jerk;
 mod jerk_blend;
@@ -12,6 +13,8 @@ mod lin;
 mod narrow;
 mod pick_place;
 mod point;
+mod scene_joint_state;
+mod scene_world_acm;
 mod segments;
 mod timing;
 mod tool_shapes;

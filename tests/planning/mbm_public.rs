@@ -97,7 +97,7 @@ fn every_problem_loads_from_the_spheres_and_the_mesh_urdf() {
 /// samples at most [`DENSE_STEP_RAD`] apart, is free under the independent checker.
 fn assert_trajectory_free(checker: &Checker, objects: &[Primitive], result: &PlanResult, what: &str) -> usize {
     let trajectory = result.trajectory.as_ref().expect("a solved problem has a trajectory");
-    let points = &trajectory.points;
+    let points = &trajectory.points.to_points();
     let mut checked = 0;
     for (k, w) in points.windows(2).enumerate() {
         let (a, b) = (&w[0].positions, &w[1].positions);
@@ -245,7 +245,7 @@ fn run_shared(
         for (p, outcome) in &results {
             let Ok(result) = outcome else { continue };
             let what = format!("{urdf} {} {}", p.family_name(), p.index.unwrap());
-            let points = &result.trajectory.as_ref().expect("a trajectory").points;
+            let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
             let objects = objects_of(p);
             for (k, w) in points.windows(2).enumerate() {
                 let (a, b) = (&w[0].positions, &w[1].positions);
@@ -278,11 +278,12 @@ fn the_mbm_panda_is_solved_collision_free_from_its_spheres_and_its_meshes() {
     );
     let (meshes, _, _) = run_shared(&dir, "panda.urdf", None, "panda.srdf", "panda_arm", &families);
     eprintln!(
-        "panda meshes (hulls): {} of {} valid solved ({:.1} %), median {:?} ms",
+        "panda meshes (hulls): {} of {} valid solved ({:.1} %), median {:?} ms, mean path length {:?} rad",
         meshes.solved,
         meshes.valid,
         100.0 * meshes.solved as f64 / meshes.valid.max(1) as f64,
-        meshes.median_ms
+        meshes.median_ms,
+        meshes.mean_path_length
     );
     // The hulls are coarser than the spheres: the rate is reported, the problems must load.
     assert!(meshes.problems == 200, "{} problems", meshes.problems);
@@ -316,7 +317,8 @@ fn the_mbm_fetch_plans_its_prismatic_torso_within_its_speed_and_limits() {
         moved = moved.max((p.goal[0] - p.start[0]).abs());
     }
     eprintln!(
-        "fetch arm_with_torso: {} of {} valid solved, median {:?} ms, largest torso move {moved:.3} m",
-        overall.solved, overall.valid, overall.median_ms
+        "fetch arm_with_torso: {} of {} valid solved, median {:?} ms, mean path length {:?}, largest torso move \
+         {moved:.3} m",
+        overall.solved, overall.valid, overall.median_ms, overall.mean_path_length
     );
 }

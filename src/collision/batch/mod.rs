@@ -96,6 +96,11 @@ impl BatchCore {
     /// The core for `bodies` among `spheres` and `solids`, keeping `clearance` (mm); `None`
     /// when a body is not a ball or a solid is not analytic (the exact path then runs).
     pub fn new(bodies: &RobotBodies, spheres: &[Sphere], solids: &Solids, clearance: Real) -> Option<Self> {
+        // World objects of the allowed-collision matrix are checked through their pairs only,
+        // never against the obstacles: the exact path handles them.
+        if bodies.world_from < bodies.bodies.len() || bodies.world_pairs_from < bodies.pairs.len() {
+            return None;
+        }
         let layout = Layout::new(bodies)?;
         if layout.joints.len() > crate::kinematics::robot::arm::MAX_JOINTS || !(clearance >= 0.0) {
             return None;

@@ -35,6 +35,7 @@ use crate::motion::timing::blend::{BlendedPath, Jet};
 use crate::motion::timing::jerk_chain::JerkChain;
 use crate::motion::timing::jerk_timing::JerkPath;
 use crate::motion::timing::phase::Profile;
+use crate::motion::trajectory::Samples;
 use crate::motion::{Trajectory, TrajectoryPoint};
 use error::TimingError;
 use grid::grid_periods;
@@ -137,19 +138,36 @@ pub fn time_path_blended(
 ) -> Result<TimedPath, TimingError> {
     let polyline = time_path(path, max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let blended = BlendedPath::new(path, max_deviation);
+    let scaling = (velocity_scaling, acceleration_scaling);
+    Ok(time_blended(&polyline, blended, max_velocity, max_acceleration, scaling, max_deviation)?.unwrap_or(polyline))
+}
+
+/// The blended timing of `blended` (the path `polyline` times exactly, blended at most
+/// `max_deviation` rad from its corners) under the limits scaled by `(velocity, acceleration)`
+/// scalings; `None` when `polyline` is at least as fast (no corner could be blended, or the path
+/// is a single segment). For a caller that builds the blends once and reuses the polyline
+/// timing across several deviations.
+pub fn time_blended(
+    polyline: &TimedPath,
+    blended: BlendedPath,
+    max_velocity: &[Real],
+    max_acceleration: &[Real],
+    (velocity_scaling, acceleration_scaling): (Real, Real),
+    max_deviation: Real,
+) -> Result<Option<TimedPath>, TimingError> {
     if blended.arcs() == 0 && blended.pieces().iter().all(|p| p.stop_at_end) {
-        return Ok(polyline);
+        return Ok(None);
     }
     let (vmax, amax) = scaled_limits(max_velocity, max_acceleration, velocity_scaling, acceleration_scaling)?;
     let profile = Profile::solve(&blended, &vmax, &amax)?;
     if profile.duration() >= polyline.duration {
-        return Ok(polyline);
+        return Ok(None);
     }
-    Ok(TimedPath {
+    Ok(Some(TimedPath {
         duration: profile.duration(),
-        end: polyline.end,
+        end: polyline.end.clone(),
         kind: Kind::Blended { path: Box::new(blended), profile: Box::new(profile), max_deviation },
-    })
+    }))
 }
 
 /// Times `path` (rad) with jerk-limited S-curves along C² splines through its waypoints,
@@ -358,23 +376,22 @@ impl TimedPath {
         let clock = n as Real * dt;
         let r = if clock > 0.0 { (self.duration / clock).min(1.0) } else { 1.0 };
         let lines = (0..=n).map(|k| self.line_at(k as Real * dt * r)).collect();
-        let mut points: Vec<TrajectoryPoint> = (0..=n)
-            .map(|k| {
-                let t = k as Real * dt;
-                let mut p = self.sample(t * r);
-                p.time_from_start = t;
-                p.velocities.iter_mut().for_each(|v| *v *= r);
-                p.accelerations.iter_mut().for_each(|a| *a *= r * r);
-                p
-            })
-            .collect();
+        let mut points = Samples::with_capacity(self.end.len(), n + 1);
+        for k in 0..=n {
+            let t = k as Real * dt;
+            let mut p = points.push_zero(t);
+            p.set(&self.sample(t * r));
+            *p.time_from_start = t;
+            p.velocities.iter_mut().for_each(|v| *v *= r);
+            p.accelerations.iter_mut().for_each(|a| *a *= r * r);
+        }
         // At rest at both ends: the acceleration of a profile without a jerk limit jumps at
         // `t = 0`; the sample reports the state before the start, as the last one does after the end.
-        if let Some(first) = points.first_mut() {
+        if let Some(first) = points.get_mut(0) {
             first.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
-        if let Some(last) = points.last_mut() {
-            last.positions.clone_from(&self.end);
+        if let Some(last) = points.get_mut(n) {
+            last.positions.iter_mut().zip(&self.end).for_each(|(q, e)| *q = *e);
             last.velocities.iter_mut().for_each(|v| *v = 0.0);
             last.accelerations.iter_mut().for_each(|a| *a = 0.0);
         }
@@ -406,11 +423,11 @@ mod tests {
         let t = time_path(&path, &[3.0, 2.0], &[10.0, 5.0], 1.0, 1.0).expect("timed");
         let (traj, dt) = t.sampled(vec!["a".into(), "b".into()], 0.01, 100_000);
         assert_eq!(dt, 0.01);
-        let first = &traj.points[0];
+        let first = traj.points.first().expect("points");
         let last = traj.points.last().expect("points");
         assert_eq!(first.positions, path[0]);
         assert_eq!(last.positions, path[2]);
-        assert!(first.velocities.iter().chain(&last.velocities).all(|v| *v == 0.0));
+        assert!(first.velocities.iter().chain(last.velocities).all(|v| *v == 0.0));
         assert_eq!(last.time_from_start, traj.duration);
         assert!(traj.duration >= t.duration() && traj.duration < t.duration() + 0.01);
         assert!(traj.points.iter().enumerate().all(|(k, p)| p.time_from_start == k as Real * 0.01));
