@@ -10,6 +10,7 @@ use parry3d_f64::shape::Segment;
 
 use std::sync::Arc;
 
+use crate::collision::batch::{BatchCore, Verdict};
 use crate::collision::bodies::RobotBodies;
 use crate::collision::covering::Covering;
 use crate::collision::fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
@@ -115,6 +116,8 @@ pub struct CollisionModel {
     pair_levels: Vec<(usize, usize)>,
     /// The obstacles laid out for the hot loop, when every robot body is a ball.
     fast: Option<Arc<FastScene>>,
+    /// The batched core, when every robot body is a ball and every obstacle analytic.
+    batch: Option<Arc<BatchCore>>,
     /// For a mesh robot, the model of its covering balls (a ball robot: the hot loop).
     proxy: Option<Arc<CollisionModel>>,
     /// For a mesh robot, which body and pair each covering ball and ball pair stands for.
@@ -206,6 +209,7 @@ impl CollisionModel {
             spheres: Vec::new(),
             pair_levels,
             fast: None,
+            batch: None,
             proxy: None,
             covering: None,
         }
@@ -254,6 +258,7 @@ impl CollisionModel {
         let pair_levels = bodies.pairs.iter().map(|&(i, j)| (bodies.bodies[i].frame, j)).collect();
         let fast =
             bodies.all_balls().then(|| Arc::new(FastScene::new(spheres, &solids, clearance, SOLID_CLEARANCE_CAP)));
+        let batch = fast.as_ref().and_then(|_| BatchCore::new(&bodies, spheres, &solids, clearance)).map(Arc::new);
         let covering = Covering::of(&bodies).map(Arc::new);
         let proxy =
             covering.as_ref().map(|c| Arc::new(Self::from_bodies(c.balls.clone(), spheres, solids.clone(), clearance)));
@@ -272,6 +277,7 @@ impl CollisionModel {
             spheres: spheres.to_vec(),
             pair_levels,
             fast,
+            batch,
             proxy,
             covering,
         }
@@ -333,7 +339,22 @@ impl CollisionModel {
             self.fast =
                 Some(Arc::new(FastScene::new(&self.spheres, &self.solids, self.clearance, SOLID_CLEARANCE_CAP)));
         }
+        self.rebuild_batch();
         self
+    }
+
+    /// Builds the batched core again for the current obstacles and clearance.
+    fn rebuild_batch(&mut self) {
+        self.batch = match (&self.robot, &self.fast) {
+            (Some(r), Some(_)) => BatchCore::new(r, &self.spheres, &self.solids, self.clearance).map(Arc::new),
+            _ => None,
+        };
+    }
+
+    /// The batched core ([`crate::collision::batch`]), when the robot's bodies are all balls
+    /// and every obstacle is a sphere, box, cylinder or capsule.
+    pub fn batch(&self) -> Option<&BatchCore> {
+        self.batch.as_deref()
     }
 
     /// The same model keeping `extra` (mm) more from every obstacle, world objects of the
@@ -353,13 +374,27 @@ impl CollisionModel {
         if out.fast.is_some() {
             out.fast = Some(Arc::new(FastScene::new(&out.spheres, &out.solids, out.clearance, SOLID_CLEARANCE_CAP)));
         }
+        out.rebuild_batch();
         out
     }
 
     /// True when configuration `q` (rad) keeps more than the clearance from every obstacle and
-    /// no checked pair overlaps; the sphere-robot hot loop stops at the first hit. `pts` is
-    /// scratch.
+    /// no checked pair overlaps; the sphere-robot hot loop stops at the first hit. The batched
+    /// core answers first where it applies; within its `f32` tolerance the exact check decides,
+    /// so the verdict is the exact one. `pts` is scratch.
     pub fn is_free(&self, q: &[Real], pts: &mut Vec<Vector>) -> bool {
+        if let Some(core) = &self.batch {
+            match core.verdict(q) {
+                Verdict::Free => return true,
+                Verdict::Hit => return false,
+                Verdict::Near => {}
+            }
+        }
+        self.exact_is_free(q, pts)
+    }
+
+    /// [`Self::is_free`] by the `f64` model alone (the batched core's referee).
+    pub fn exact_is_free(&self, q: &[Real], pts: &mut Vec<Vector>) -> bool {
         if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
             return r.fast_is_free(q, fast, &self.solids);
         }
