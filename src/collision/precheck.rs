@@ -132,8 +132,7 @@ pub fn certify_edge_prechecked(
     Some(certify_edge_reusing(model, bound, qa, qb, &mut s.certificate))
 }
 
-/// True when the straight motion `qa → qb` (rad) is certified free: by the batched sweep
-/// ([`swept_free`]) where it decides, else pre-checked and certified.
+/// True when the straight motion `qa → qb` (rad) is certified free: pre-checked and certified.
 pub fn edge_is_free(
     model: &CollisionModel,
     bound: &MotionBound,
@@ -141,9 +140,8 @@ pub fn edge_is_free(
     qb: &[Real],
     s: &mut PrecheckScratch,
 ) -> bool {
-    if let Some(free) = swept_free(model, bound, qa, qb, s) {
-        return free;
-    }
+    // The batched sweep ([`swept_free`]) is not asked here: on the MotionBenchMaker problems
+    // its fixed spacing costs more instructions than the adaptive certificate (callgrind).
     certify_edge_prechecked(model, bound, qa, qb, s).is_some_and(|c| c.is_free())
 }
 

@@ -18,8 +18,8 @@
 //! rounding by at most `ε` of its operands: with 24 joints, under 100 roundings of ≤ 2.4e-4 mm
 //! each along any coordinate, 0.024 mm. The distance itself adds a few roundings of values
 //! within 4 m. [`F32_TOLERANCE`] = 0.05 mm covers the sum; the test
-//! `tests/geometry/batch_core.rs` measures the gap to the `f64` model (below 0.005 mm on the
-//! MotionBenchMaker arms).
+//! `tests/planning/batch_core.rs` holds the batched verdict to an independent checker on
+//! random MotionBenchMaker UR5 configurations.
 //!
 //! **Verdict.** A ball of radius `r` collides with an obstacle when its centre lies within
 //! `g + r` of the obstacle's core ([`scene`]), with two balls of a checked pair when their
