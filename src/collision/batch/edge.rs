@@ -69,7 +69,7 @@ pub fn sweep(
     movements(&rates.block, &dq, &mut bm);
     let largest = gm.iter().chain(&bm).copied().fold(0.0, Real::max);
     let n = (largest / spacing).ceil().max(1.0);
-    if !(n <= MAX_SWEEP_SAMPLES as Real) {
+    if n.is_nan() || n > MAX_SWEEP_SAMPLES as Real {
         return Sweep::Unknown;
     }
     let n = n as usize;

@@ -46,6 +46,10 @@
 //! every ball with a flag: exact (the ball is the body) or covering (a proxy). A hit on a
 //! covering ball is never a collision, only *near*: the exact check decides.
 
+// The lane loops index several arrays by lane on purpose: plain indexed loops are what
+// the compiler vectorises.
+#![allow(clippy::needless_range_loop)]
+
 pub mod edge;
 pub mod fk;
 pub mod lanes;
@@ -102,7 +106,7 @@ impl BatchCore {
             return None;
         }
         let layout = Layout::new(bodies)?;
-        if layout.joints.len() > crate::kinematics::robot::arm::MAX_JOINTS || !(clearance >= 0.0) {
+        if layout.joints.len() > crate::kinematics::robot::arm::MAX_JOINTS || clearance.is_nan() || clearance < 0.0 {
             return None;
         }
         let scene = LaneScene::new(spheres, solids, clearance)?;

@@ -6,6 +6,10 @@
 //! and the exact `f64` check decides. Each ball, link and self pair may be inflated by a pad
 //! (mm) for the certified sweep of [`super::edge`]; a pad only raises the upper threshold.
 
+// The lane loops index several arrays by lane on purpose: plain indexed loops are what
+// the compiler vectorises.
+#![allow(clippy::needless_range_loop)]
+
 use super::fk::{LaneFrame, frames_into};
 use super::lanes::{Lanes, any};
 use super::layout::Layout;

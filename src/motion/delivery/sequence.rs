@@ -155,9 +155,9 @@ fn window_ok(
     (goal, radius): (&[Real; 3], Real),
 ) -> Option<(Real, Real)> {
     let (mut near, mut far) = (Real::INFINITY, 0.0 as Real);
-    for k in k0..=k1 {
+    for (k, at) in tool.iter().enumerate().take(k1 + 1).skip(k0) {
         let p = points.get(k)?;
-        let d = distance(&tool[k], goal);
+        let d = distance(at, goal);
         (near, far) = (near.min(d), far.max(d));
         let speed = p.velocities.iter().map(|v| v * v).sum::<Real>().sqrt();
         if d > radius || speed <= MOVING {

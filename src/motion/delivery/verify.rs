@@ -145,7 +145,7 @@ fn verify_limits(
     };
     let rest = |v: &[Real]| v.iter().map(|x| x.abs()).fold(0.0, Real::max);
     for (which, p, want) in [("first", first, start), ("last", last, goal)] {
-        let error = deviation(&p.positions, want).max(rest(&p.velocities));
+        let error = deviation(p.positions, want).max(rest(p.velocities));
         if error > ENDPOINT_TOLERANCE || p.positions.len() != want.len() {
             return Err(VerifyError::Endpoint { which, error });
         }
