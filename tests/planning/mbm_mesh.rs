@@ -133,7 +133,7 @@ fn the_mesh_ur5_solves_every_valid_problem_free_of_its_hulls() {
         let Ok(result) = outcome else { continue };
         let (family, k) = (p.family_name(), p.index.unwrap());
         let solids: Vec<_> = scene(&format!("{family}/scene{k:04}.yaml")).iter().map(solid).collect();
-        let points = &result.trajectory.as_ref().expect("a solved problem has a trajectory").points;
+        let points = result.trajectory.as_ref().expect("a solved problem has a trajectory").points.to_points();
         for (s, w) in points.windows(2).enumerate() {
             let (a, b) = (&w[0].positions, &w[1].positions);
             let largest = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
