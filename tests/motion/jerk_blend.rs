@@ -105,7 +105,7 @@ fn a_jerk_limited_lin_passes_its_subdivision_without_stopping_and_stays_on_the_l
     assert_eq!(stops, 0, "a LIN move through its subdivision stops");
     let d = p1 - p0;
     for (k, s) in traj.points.iter().enumerate() {
-        let (p, r) = fk(&arm, &s.positions);
+        let (p, r) = fk(&arm, s.positions);
         let t = ((p - p0).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
         let dev = (p - (p0 + d * t)).norm();
         let ang = r0.slerp(&r1, t).angle_to(&r);

@@ -50,7 +50,7 @@ fn the_batched_verdict_is_the_independent_checkers_outside_the_f32_tolerance() {
         let mut pts = Vec::new();
         for _ in 0..1000 {
             // Half the configurations near the start (near the shelf), half anywhere.
-            let spread = if state % 2 == 0 { 1.0 } else { 2.0 * std::f64::consts::PI };
+            let spread = if state.is_multiple_of(2) { 1.0 } else { 2.0 * std::f64::consts::PI };
             let q: Vec<f64> = start.iter().map(|a| a + spread * uniform(&mut state)).collect();
             let m = margin(&check, &disabled, &prims, &q, true);
             let verdict = core.verdict(&q);
