@@ -42,6 +42,7 @@ CROSS_FIELD_RULES = [
     ("ids and names are printable text (no control characters)", r"(^|\.)(id|name)$|\.id$", r"printable"),
     ("the archive query parameters go with an archive body (the Content-Type decides)", r"^query$", r"go with an archive body"),
     ("distinct joint names", r"joint_names", r"already the name"),
+    ("a named pose is one of the SRDF's group states of a URDF arm", r"(^|\.)named$", r"named pose"),
     ("a sequence: `goal` or `segments`, in arm mode, its last segment stops (blend_radius 0), the budget covers every PTP segment",
      r"^(segments|mode)$|^segments\[\d+\]\.blend_radius$", r"not both|last segment|arm mode|exceeds the budget"),
 ]
