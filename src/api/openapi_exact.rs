@@ -13,6 +13,7 @@ use super::http::state;
 use super::routes::jobs;
 use crate::kinematics::robot::arm::MAX_JOINTS;
 use crate::kinematics::robot::builtin::BUILTIN_ARMS;
+use crate::kinematics::robot::from_urdf::MAX_CONVEX_PARTS;
 use crate::kinematics::robot::tool_shapes::MAX_TOOL_SHAPES;
 use crate::limits;
 use crate::limits::MAX_LENGTH_MM;
@@ -344,6 +345,15 @@ fn arm_names(doc: &mut Value) {
     }
 }
 
+/// An archive's `convex_parts`: 1 (the hulls) to [`MAX_CONVEX_PARTS`] pieces per mesh.
+fn convex_parts(doc: &mut Value) {
+    if let Some(Value::Array(params)) = doc.pointer_mut("/paths/~1v1~1arms~1{name}/put/parameters") {
+        for p in params.iter_mut().filter(|p| p["name"] == "convex_parts") {
+            p["schema"] = json!({ "type": "integer", "minimum": 1, "maximum": MAX_CONVEX_PARTS });
+        }
+    }
+}
+
 /// A D-H arm's tool geometry is a sphere, box, cylinder or capsule (the first four obstacle
 /// forms), at most [`MAX_TOOL_SHAPES`] of each kind of list.
 fn tool_shapes(doc: &mut Value) {
@@ -371,6 +381,7 @@ pub fn make_exact(doc: &mut Value) {
     endpoint_forms(doc);
     plan_alternatives(doc);
     arm_names(doc);
+    convex_parts(doc);
     scenario_names(doc);
     registered_arm_body(doc);
     pose_orientation(doc);

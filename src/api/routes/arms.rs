@@ -122,7 +122,7 @@ pub async fn get_one(State(state): State<AppState>, Path(name): Path<String>) ->
         ("srdf" = Option<String>, Query, description = "Archive only: path of the SRDF (default: the only .srdf, if any; `none` for none)"),
         ("group" = Option<String>, Query, description = "Archive only: the SRDF group of the planning chain"),
         ("tip_link" = Option<String>, Query, description = "Archive only: without a group, the chain's last link"),
-        ("convex_parts" = Option<usize>, Query, description = "Archive only: each mesh as at most this many convex pieces (2 to 16) instead of its hull"),
+        ("convex_parts" = Option<usize>, Query, description = "Archive only: each mesh as at most this many convex pieces (1, the hull, to 16)"),
     ),
     request_body(description = "JSON (`application/json`): a D-H arm or a URDF robot. Archive \
         (`application/gzip`, `application/x-tar+gzip`, `application/x-tar`, `application/zip`): the robot's \
