@@ -527,19 +527,26 @@ impl CollisionModel {
         out: &mut Clearances,
         below: Real,
     ) {
-        BALL_CLEARANCES.with_borrow_mut(|balls| {
-            proxy.clearances_into(q, pts, balls);
-            covering.lower_bounds(
-                &balls.capsule,
-                &balls.pair,
-                r.bodies.len(),
-                r.pairs.len(),
-                &mut out.capsule,
-                &mut out.pair,
-            );
-        });
+        Self::ball_lower_bounds(r, proxy, covering, q, pts, out);
         let (spheres, solids, c) = (&self.spheres, &self.solids, self.clearance);
         r.refine_clearances(q, spheres, solids, c, SOLID_CLEARANCE_CAP, below, &mut out.capsule, &mut out.pair);
+    }
+
+    /// A mesh robot's per-body clearances and per-pair distances at `q` (rad) into `out`, as
+    /// lower bounds from its covering balls (`pts` is scratch).
+    fn ball_lower_bounds(
+        r: &RobotBodies,
+        proxy: &CollisionModel,
+        covering: &Covering,
+        q: &[Real],
+        pts: &mut Vec<Vector>,
+        out: &mut Clearances,
+    ) {
+        BALL_CLEARANCES.with_borrow_mut(|balls| {
+            proxy.clearances_into(q, pts, balls);
+            let (bodies, pairs) = (r.bodies.len(), r.pairs.len());
+            covering.lower_bounds(&balls.capsule, &balls.pair, bodies, pairs, &mut out.capsule, &mut out.pair);
+        });
     }
 
     /// The smallest signed distance of `q` (rad, mm, less the clearance; self pairs included),
@@ -547,24 +554,13 @@ impl CollisionModel {
     /// robot measured exactly on only the bodies and pairs whose balls' bound may be smallest.
     pub fn smallest_distance(&self, q: &[Real]) -> Option<Real> {
         if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
-            let mut pts = Vec::new();
             let mut c = Clearances::default();
-            BALL_CLEARANCES.with_borrow_mut(|balls| {
-                proxy.clearances_into(q, &mut pts, balls);
-                covering.lower_bounds(
-                    &balls.capsule,
-                    &balls.pair,
-                    r.bodies.len(),
-                    r.pairs.len(),
-                    &mut c.capsule,
-                    &mut c.pair,
-                );
-            });
+            Self::ball_lower_bounds(r, proxy, covering, q, &mut Vec::new(), &mut c);
             let (spheres, solids, cl) = (&self.spheres, &self.solids, self.clearance);
             let d = r.smallest_distance(q, spheres, solids, cl, SOLID_CLEARANCE_CAP, &c.capsule, &c.pair);
             return d.is_finite().then_some(d);
         }
-        if let (Some(_), Some(_)) = (&self.robot, &self.fast) {
+        if self.robot.is_some() && self.fast.is_some() {
             // A ball robot's fast clearances are exact below the culling gaps (a culled solid
             // or link pair stands in with its gap, at least that far), so a smallest value
             // below them is the exact smallest distance, at a fraction of the general query.
