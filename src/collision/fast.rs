@@ -60,6 +60,15 @@ impl FastScene {
     }
 }
 
+/// Which rows [`RobotBodies::fast_clearances`] measures: per link group, per pair block.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RowMask {
+    /// Per entry of [`RobotBodies::groups`]: measure its bodies' obstacle clearances.
+    pub links: Vec<bool>,
+    /// Per entry of [`RobotBodies::pair_blocks`]: measure its pairs.
+    pub blocks: Vec<bool>,
+}
+
 /// World balls of the current configuration: `[x, y, z, radius]` (mm).
 struct Placed {
     /// Every body's ball.
@@ -130,13 +139,17 @@ impl RobotBodies {
     }
 
     /// Per-ball obstacle clearances (mm, lower bounds, less the clearance) and per-pair self
-    /// distances for `q` (rad); `pts` gets the frames' origins and the flange (last).
+    /// distances for `q` (rad); `pts` gets the frames' origins and the flange (last). With
+    /// `only`, just the link groups and pair blocks it marks are measured; the other entries
+    /// are `+inf`.
+    #[allow(clippy::too_many_arguments)]
     pub fn fast_clearances(
         &self,
         q: &[Real],
         pts: &mut Vec<Vector>,
         scene: &FastScene,
         solids: &Solids,
+        only: Option<&RowMask>,
         body_out: &mut Vec<Real>,
         pair_out: &mut Vec<Real>,
     ) {
@@ -149,7 +162,10 @@ impl RobotBodies {
             pts.push(Vector::new(flange.origin.x, flange.origin.y, flange.origin.z));
             body_out.clear();
             body_out.resize(balls.len(), Real::INFINITY);
-            for &(start, end) in self.groups.iter().filter(|g| !self.is_world(g.0)) {
+            let measured_link = |k: usize| only.is_none_or(|m| m.links[k]);
+            for (_, &(start, end)) in
+                self.groups.iter().enumerate().filter(|(k, g)| !self.is_world(g.0) && measured_link(*k))
+            {
                 let group = &balls[start..end];
                 let out = &mut body_out[start..end];
                 for (c, reach, _) in &scene.spheres {
@@ -186,7 +202,7 @@ impl RobotBodies {
             }
             pair_out.clear();
             pair_out.resize(self.pairs.len(), Real::INFINITY);
-            for block in &self.pair_blocks {
+            for (_, block) in self.pair_blocks.iter().enumerate().filter(|(k, _)| only.is_none_or(|m| m.blocks[*k])) {
                 let out = &mut pair_out[block.start..block.end];
                 let gap = Self::block_gap(block, &placed.groups);
                 if gap > SELF_FAR_GAP {

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::collision::batch::{BatchCore, Verdict};
 use crate::collision::bodies::RobotBodies;
 use crate::collision::covering::Covering;
-use crate::collision::fast::{FAR_GAP, FastScene, SELF_FAR_GAP};
+use crate::collision::fast::{FAR_GAP, FastScene, RowMask, SELF_FAR_GAP};
 use crate::geometry::{RobotBody, Solids, Sphere};
 use crate::kinematics::{ArmSpec, DhConvention, RobotModel};
 use crate::math::Real;
@@ -481,7 +481,7 @@ impl CollisionModel {
     /// Clearances of configuration `q` (rad) into `out`, using `pts` as scratch.
     pub fn clearances_into(&self, q: &[Real], pts: &mut Vec<Vector>, out: &mut Clearances) {
         if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
-            return r.fast_clearances(q, pts, fast, &self.solids, &mut out.capsule, &mut out.pair);
+            return r.fast_clearances(q, pts, fast, &self.solids, None, &mut out.capsule, &mut out.pair);
         }
         if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
             return self.covered_clearances(r, proxy, covering, q, pts, out, EXACT_BELOW_MM);
@@ -512,6 +512,22 @@ impl CollisionModel {
             let d = distance_segment_segment(&Default::default(), &sa, &sb);
             out.pair.push(d - 2.0 * self.link_radius);
         }
+    }
+
+    /// [`Self::clearances_into`] of a ball robot's rows that `only` marks (the others `+inf`);
+    /// every row for any other model (see [`Self::has_row_mask`]).
+    pub fn marked_clearances_into(&self, q: &[Real], pts: &mut Vec<Vector>, only: &RowMask, out: &mut Clearances) {
+        match (&self.robot, &self.fast) {
+            (Some(r), Some(fast)) => {
+                r.fast_clearances(q, pts, fast, &self.solids, Some(only), &mut out.capsule, &mut out.pair)
+            }
+            _ => self.clearances_into(q, pts, out),
+        }
+    }
+
+    /// True when [`Self::marked_clearances_into`] measures only the rows marked.
+    pub fn has_row_mask(&self) -> bool {
+        self.robot.is_some() && self.fast.is_some()
     }
 
     /// A mesh robot's clearances for `q` (rad) into `out`: its balls' lower bounds, measured
@@ -561,20 +577,30 @@ impl CollisionModel {
             return d.is_finite().then_some(d);
         }
         if self.robot.is_some() && self.fast.is_some() {
-            // A ball robot's fast clearances are exact below the culling gaps (a culled solid
-            // or link pair stands in with its gap, at least that far), so a smallest value
-            // below them is the exact smallest distance, at a fraction of the general query.
-            let exact_below = (FAR_GAP - self.clearance).min(SELF_FAR_GAP);
             let mut pts = Vec::new();
             let smallest = BALL_CLEARANCES.with_borrow_mut(|c| {
                 self.clearances_into(q, &mut pts, c);
                 c.min()
             });
-            if smallest < exact_below {
+            if smallest < self.clearances_exact_below() {
                 return Some(smallest);
             }
         }
         self.closest_contact(q).map(|c| c.distance())
+    }
+
+    /// Below this (mm), the smallest entry of [`Self::clearances_into`] is the exact smallest
+    /// distance of [`Self::smallest_distance`]. A ball robot's fast clearances are exact below
+    /// the culling gaps (a culled solid or link pair stands in with its gap, at least that
+    /// far); a mesh robot's rows are exact up to [`EXACT_BELOW_MM`]; a D-H arm's rows are the
+    /// general query's own values; a robot of other bodies is never taken on trust (0).
+    pub fn clearances_exact_below(&self) -> Real {
+        match (&self.robot, &self.fast, &self.covering) {
+            (Some(_), Some(_), _) => (FAR_GAP - self.clearance).min(SELF_FAR_GAP),
+            (Some(_), None, Some(_)) => EXACT_BELOW_MM,
+            (Some(_), None, None) => 0.0,
+            (None, _, _) => Real::INFINITY,
+        }
     }
 
     /// The closest contact of configuration `q` (rad), or `None` when there is nothing to hit.

@@ -232,7 +232,7 @@ fn hot_loop_agrees_with_the_parry_path_and_its_verdicts_with_the_independent_che
         for _ in 0..200 {
             let q: Vec<f64> = (0..6).map(|_| rand() * 2.0 * std::f64::consts::PI).collect();
             let (mut fb, mut fp, mut gb, mut gp) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-            bodies.fast_clearances(&q, &mut pts, &scene_fast, &valid.solids, &mut fb, &mut fp);
+            bodies.fast_clearances(&q, &mut pts, &scene_fast, &valid.solids, None, &mut fb, &mut fp);
             bodies.clearances_into(&q, &mut pts, &valid.obstacles, &valid.solids, 0.0, 500.0, &mut gb, &mut gp);
             for (a, b) in fb.iter().zip(&gb) {
                 // Exact where near; a lower bound where culled.

@@ -154,8 +154,10 @@ fn the_public_families_are_solved_collision_free_and_deterministically() {
             .map(|r| (&r.family, r.index, &r.error))
             .collect::<Vec<_>>()
     );
-    // Every returned trajectory: from start to goal, collision-free densely.
+    // Every returned trajectory: from start to goal, collision-free densely; its clearance
+    // bound below the dense minimum, and close to it.
     let mut configurations = 0;
+    let mut gaps = Vec::new();
     for (p, outcome) in &results {
         let Ok(result) = outcome else { continue };
         let what = format!("{} {}", p.family_name(), p.index.unwrap());
@@ -165,7 +167,10 @@ fn the_public_families_are_solved_collision_free_and_deterministically() {
         }
         let objects = scene(&format!("{}/scene{:04}.yaml", p.family_name(), p.index.unwrap()));
         configurations += assert_trajectory_free(&checker, &objects, result, &what);
+        let margin = |q: &[f64]| margin(&checker.check, &checker.disabled, &objects, q, true);
+        gaps.push(bound_gap(&margin, result, &what));
     }
+    assert_bound_tight(&mut gaps, "ur5_spherized.urdf");
     eprintln!("{configurations} configurations checked along {} trajectories", results.len());
     // The same seed twice: the same joints, bit for bit (the first ten problems of each family).
     let few: Vec<MbmProblem> = problems(&robot, Some(10));
@@ -242,11 +247,14 @@ fn run_shared(
             let want = free(&objects, &p.start) && free(&objects, &p.goal);
             assert_eq!(row.valid, want, "{urdf} {} {}: {:?}", row.family, row.index, row.error);
         }
+        let mut gaps = Vec::new();
         for (p, outcome) in &results {
             let Ok(result) = outcome else { continue };
             let what = format!("{urdf} {} {}", p.family_name(), p.index.unwrap());
             let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
             let objects = objects_of(p);
+            let margin = |q: &[f64]| margin_of(&check, &disabled, &objects, &joints, q, true);
+            gaps.push(bound_gap(&margin, result, &what));
             for (k, w) in points.windows(2).enumerate() {
                 let (a, b) = (&w[0].positions, &w[1].positions);
                 let steps = ((a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max) / DENSE_STEP_RAD).ceil()
@@ -259,8 +267,41 @@ fn run_shared(
                 }
             }
         }
+        assert_bound_tight(&mut gaps, urdf);
     }
     (report.table.last().unwrap().clone(), results, robot)
+}
+
+/// How far (mm) `result`'s `path.min_clearance` sits below the smallest independent `margin`
+/// along its straight joint motions, sampled at most [`DENSE_STEP_RAD`] apart; fails when the
+/// bound is above that minimum, so not a lower bound.
+fn bound_gap(margin: &dyn Fn(&[f64]) -> f64, result: &PlanResult, what: &str) -> f64 {
+    let joints = result.path.joints.as_ref().expect("arm mode returns joints");
+    let mut dense = f64::INFINITY;
+    for w in joints.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let steps =
+            ((a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max) / DENSE_STEP_RAD).ceil() as usize).max(1);
+        for s in 0..=steps {
+            let t = s as f64 / steps as f64;
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+            dense = dense.min(margin(&q));
+        }
+    }
+    let bound = result.path.min_clearance.expect("a clearance bound");
+    assert!(bound <= dense + 1e-6, "{what}: path.min_clearance {bound} mm above the dense minimum {dense} mm");
+    dense - bound
+}
+
+/// The bound is tight: its median gap to the dense minimum is under half a millimetre.
+fn assert_bound_tight(gaps: &mut [f64], what: &str) {
+    gaps.sort_by(f64::total_cmp);
+    let median = gaps.get(gaps.len() / 2).copied().unwrap_or(0.0);
+    eprintln!(
+        "{what}: path.min_clearance below the dense minimum by a median {median:.3} mm, at most {:.3} mm",
+        gaps.last().copied().unwrap_or(0.0)
+    );
+    assert!(median < 0.5, "{what}: the bound sits a median {median} mm below the dense minimum");
 }
 
 #[test]
