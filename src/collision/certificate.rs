@@ -203,15 +203,25 @@ impl MotionBound {
                 reach(j, frame) + lever
             }
         };
+        // A point `c` of frame `j + 1` turns about joint j's axis, which passes through that
+        // frame's origin along `axis`: its lever is its distance from the axis, not from the
+        // origin (a ball on the axis does not move).
+        let lever = |j: usize, frame: usize, c: &crate::math::Vec3| -> Real {
+            if frame == j + 1 && joints[j].motion == JointMotion::Revolute {
+                (c - joints[j].axis * c.dot(&joints[j].axis)).norm()
+            } else {
+                c.norm()
+            }
+        };
         let per_joint: Vec<Vec<Real>> = r
             .bodies
             .iter()
             .map(|b| {
                 // A ball's clearance moves with its centre; any other shape's with its farthest point.
                 let extent = if b.ball.is_some() { 0.0 } else { b.radius };
-                (0..m).map(|j| rate(j, b.frame, b.center.norm() + extent)).collect()
+                (0..m).map(|j| rate(j, b.frame, lever(j, b.frame, &b.center) + extent)).collect()
             })
-            .chain(std::iter::once((0..m).map(|j| rate(j, m, r.chain.tip.origin.norm())).collect()))
+            .chain(std::iter::once((0..m).map(|j| rate(j, m, lever(j, m, &r.chain.tip.origin))).collect()))
             .collect();
         let n = r.dof();
         let per_segment = per_joint

@@ -66,9 +66,17 @@ pub fn from_planning_scene_for(
             // Allowed to touch everything: MoveIt never checks it.
             continue;
         }
-        let robot_side = |name: &str| is_link(name) || out.robot.attached.iter().any(|a| a.id == name);
-        let touches_robot = !id.is_empty()
-            && out.robot.allowed.iter().any(|(a, b)| (*a == id && robot_side(b)) || (*b == id && robot_side(a)));
+        // A carried part is on the robot's side when it hangs on one of its links (a D-H arm has
+        // none: its matrix is not read, and every world object stays an obstacle).
+        let robot_side =
+            |name: &str| is_link(name) || out.robot.attached.iter().any(|a| a.id == name && is_link(&a.link));
+        // A link (or carried part) allowed to touch everything touches this object too.
+        let always = out.robot.allowed_always.iter().any(|n| robot_side(n));
+        let touches_robot = always
+            || !id.is_empty()
+                && out.robot.allowed.iter().any(|(a, b)| (*a == id && robot_side(b)) || (*b == id && robot_side(a)));
+        // An unnamed object is named by its place in the scene.
+        let id = if id.is_empty() && touches_robot { of.clone() } else { id };
         let base = o.get("pose").map_or(Ok(Pose::default()), |p| pose(&format!("{of}.pose"), p))?;
         let prims = array(&format!("{of}.primitives"), o.get("primitives"))?;
         let prim_poses = poses(&format!("{of}.primitive_poses"), o.get("primitive_poses"), prims.len())?;

@@ -6,10 +6,11 @@ use std::time::{Duration, Instant};
 
 use super::validity::configuration_free;
 use super::{MbmProblem, MbmReport, MbmRow, joint_path_length, summarise};
+use crate::kinematics::robot::plan_robot::{PlanRobot, planning_robot};
 use crate::kinematics::{ArmInput, RobotModel};
 use crate::math::Real;
 use crate::optimize::RunControl;
-use crate::pipeline::obstacles::resolve;
+use crate::pipeline::obstacles::{World, resolve_for};
 use crate::pipeline::{Endpoint, Mode, PlanError, PlanRequest, PlanResult, execute};
 
 /// How the problems are planned.
@@ -51,17 +52,27 @@ fn describe(e: &PlanError) -> String {
     format!("{}: {e}", e.code().as_str())
 }
 
+/// The scene's world, and for a URDF arm the robot with the scene's robot part applied, as
+/// the plan resolves them.
+fn scene_world(arm: &ArmInput, problem: &MbmProblem) -> Result<(World, Option<PlanRobot>), PlanError> {
+    let (_, plan_robot) = planning_robot(Some(arm))?;
+    let world = resolve_for(&[], Some(&problem.planning_scene), plan_robot.as_ref())?;
+    let scened = plan_robot.map(|r| r.with_scene(&world.robot)).transpose()?;
+    Ok((world, scened))
+}
+
 /// Why a problem is not valid, or `None` when its start and goal are collision-free.
-fn invalid_reason(robot: &RobotModel, problem: &MbmProblem) -> Option<String> {
-    let world = match resolve(&[], Some(&problem.planning_scene)) {
-        Ok(world) => world,
+fn invalid_reason(arm: &ArmInput, robot: &RobotModel, problem: &MbmProblem) -> Option<String> {
+    let (world, scened) = match scene_world(arm, problem) {
+        Ok(resolved) => resolved,
         Err(e) => return Some(describe(&e)),
     };
+    let model = scened.as_ref().map_or(robot, |r| r.model());
     for (name, q) in [("start", &problem.start), ("goal", &problem.goal)] {
         if let Err(e) = robot.validate_joints(name, q) {
             return Some(describe(&e.into()));
         }
-        if !configuration_free(robot, &world, q) {
+        if !configuration_free(model, &world, q) {
             let code = if name == "start" { "START_IN_COLLISION" } else { "GOAL_IN_COLLISION" };
             return Some(format!("{code}: the {name} is in collision (with itself or the scene)"));
         }
@@ -118,7 +129,7 @@ pub fn run_problems(
         let index = problem.index.unwrap_or_else(|| rows.iter().filter(|r| r.family == family).count() + 1);
         let mut row = MbmRow { family, index, valid: false, solved: false, ms: None, path_length: None, error: None };
         let problem = &onto_limits(robot, problem);
-        if let Some(reason) = invalid_reason(robot, problem) {
+        if let Some(reason) = invalid_reason(arm, robot, problem) {
             row.error = Some(reason);
         } else {
             row.valid = true;

@@ -40,6 +40,9 @@ fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> 
         (_, Mode::Arm) => super::arm_mode::plan_arm_mode(&ctx, control),
     }?;
     result.shapes = valid.solids.specs().to_vec();
+    // The world objects the allowed-collision matrix lets some links touch are shapes too.
+    let world_objects = valid.robot.as_ref().and_then(|r| r.scene()).map_or(&[][..], |s| &s.world_objects[..]);
+    result.shapes.extend(world_objects.iter().flat_map(|o| o.shapes.iter().cloned()));
     if !valid.scene_ignored.is_empty() {
         result.warnings.push(super::Warning {
             code: "PLANNING_SCENE_FIELDS_IGNORED".into(),

@@ -107,23 +107,14 @@ fn a_box_the_matrix_lets_the_gripper_touch_is_planned_through_and_every_other_li
         "the link-object entries are read, not ignored: {:?}",
         result.warnings
     );
-    let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
+    // The box is still in the answer's shapes (the figure's), though it is checked as a link.
+    assert!(result.shapes.iter().any(|s| s.id.as_deref() == Some("box")), "{:?}", result.shapes);
+    let points: Vec<Vec<f64>> =
+        result.trajectory.as_ref().expect("a trajectory").points.to_points().into_iter().map(|p| p.positions).collect();
     assert!(points.len() > 2);
-    let mut closest = f64::INFINITY;
-    for w in points.windows(2) {
-        let (a, b) = (&w[0].positions, &w[1].positions);
-        let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
-        let n = ((span / DENSE_STEP_RAD).ceil() as usize).max(1);
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-            let d = nearest(&check, &q, &centre, |l| !gripper(l));
-            assert!(d > 0.0, "link spheres outside the gripper cut the box ({d} mm) at {q:?}");
-            closest = closest.min(d);
-        }
-    }
-    assert!(closest.is_finite());
-    let last = &points.last().unwrap().positions;
+    let closest = closest_along(&check, &points, &centre, &|l| !gripper(l));
+    assert!(closest > 0.0, "link spheres outside the gripper cut the box ({closest} mm)");
+    let last = points.last().unwrap();
     assert!(last.iter().zip(GOAL).all(|(a, b)| (a - b).abs() < 1e-6));
 }
 
@@ -137,4 +128,68 @@ fn allowing_only_the_finger_tips_still_refuses_a_box_the_rest_of_the_gripper_tou
     let answer = execute(&request(scene(&centre, &allowed)), &mut RunControl::none());
     // By the test's own model: refused exactly when another link overlaps the box.
     assert_eq!(answer.is_err(), others <= 0.0, "other links at {others} mm: {answer:?}");
+}
+
+/// The scene with no matrix pairs, only `default_entry_names` (each `true`: allowed to touch
+/// everything).
+fn scene_always(centre: &Vector3<f64>, always: &[String]) -> Value {
+    let mut scene = scene(centre, &[]);
+    scene["allowed_collision_matrix"] = json!({"entry_names": [], "entry_values": [],
+        "default_entry_names": always, "default_entry_values": vec![true; always.len()]});
+    scene
+}
+
+/// Densely along `points`: the smallest distance (mm) from the links `pick` selects to the box.
+fn closest_along(check: &UrdfCheck, points: &[Vec<f64>], centre: &Vector3<f64>, pick: &dyn Fn(&str) -> bool) -> f64 {
+    let mut closest = f64::INFINITY;
+    for w in points.windows(2) {
+        let span = w[0].iter().zip(&w[1]).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+        let n = ((span / DENSE_STEP_RAD).ceil() as usize).max(1);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(x, y)| x + t * (y - x)).collect();
+            closest = closest.min(nearest(check, &q, centre, pick));
+        }
+    }
+    closest
+}
+
+#[test]
+fn links_the_matrix_lets_touch_everything_are_not_checked_against_world_objects() {
+    let check = UrdfCheck::new(&read("ur5_spherized.urdf"));
+    let centre = box_centre(&check);
+    let gripper = |l: &str| l.starts_with(GRIPPER);
+    let always: Vec<String> = check.links.iter().filter(|l| gripper(l)).cloned().collect();
+    let result = execute(&request(scene_always(&centre, &always)), &mut RunControl::none())
+        .expect("the gripper may touch everything");
+    let points: Vec<Vec<f64>> =
+        result.trajectory.as_ref().expect("a trajectory").points.to_points().into_iter().map(|p| p.positions).collect();
+    // Every other link still avoids the box, by the test's own model.
+    let others = closest_along(&check, &points, &centre, &|l| !gripper(l));
+    assert!(others > 0.0, "links outside the gripper cut the box ({others} mm)");
+}
+
+#[test]
+fn the_benchmark_runner_judges_validity_with_the_scenes_matrix() {
+    use eyrie::mbm::{MbmProblem, MbmSettings, run_problems};
+    let check = UrdfCheck::new(&read("ur5_spherized.urdf"));
+    let centre = box_centre(&check);
+    let arm = eyrie::kinematics::ArmInput::Urdf(spheres_arm());
+    let robot = arm.robot().unwrap();
+    let gripper: Vec<String> = check.links.iter().filter(|l| l.starts_with(GRIPPER)).cloned().collect();
+    let problem = |planning_scene: Value| MbmProblem {
+        family: Some("acm".into()),
+        index: None,
+        planning_scene,
+        start: START.to_vec(),
+        goal: GOAL.to_vec(),
+    };
+    let problems =
+        [problem(scene(&centre, &[])), problem(scene(&centre, &gripper)), problem(scene_always(&centre, &gripper))];
+    let settings = MbmSettings { seed: 5, problem_deadline_ms: 10_000, deadline_ms: None };
+    let report = run_problems(&arm, &robot, &problems, &settings, None, &|_| {}, &mut |_, _| {}).unwrap();
+    let valid: Vec<bool> = report.rows.iter().map(|r| r.valid).collect();
+    // The finger tip inside the box: invalid without the matrix, valid with either form of it.
+    assert_eq!(valid, [false, true, true], "{:?}", report.rows);
+    assert!(report.rows[1..].iter().all(|r| r.solved), "{:?}", report.rows);
 }

@@ -80,6 +80,11 @@ impl PlanRobot {
         Ok(Self { input: self.input, scene: Some(scene.clone()), model })
     }
 
+    /// The scene's robot part applied by [`Self::with_scene`], if any.
+    pub fn scene(&self) -> Option<&SceneRobot> {
+        self.scene.as_ref()
+    }
+
     /// The robot model.
     pub fn model(&self) -> &RobotModel {
         &self.model
