@@ -30,14 +30,39 @@ pub const TOLERANCE_MM: Real = 0.05;
 /// Most interval splits (one clearance measurement each) for one path.
 pub const MAX_SPLITS: usize = 4096;
 
-/// One interval `[t0, t1]` of edge `edge`: the measurements at its ends (indices into
-/// [`Measured`]), each group's bound and the smallest of them (mm).
+/// One group still open on an interval: its index, its clearances at the interval's ends and
+/// its bound over the interval (mm).
+#[derive(Clone, Copy)]
+struct Open {
+    group: usize,
+    ends: (Real, Real),
+    bound: Real,
+}
+
+/// One interval `[t0, t1]` of edge `edge`: the groups whose bound may still fall short of the
+/// tolerance, the smallest bound of the others (`closed`), and the smallest of all (mm).
 struct Interval {
     edge: usize,
     t: (Real, Real),
-    ends: (usize, usize),
-    groups: Vec<Real>,
+    open: Vec<Open>,
+    closed: Real,
     bound: Real,
+}
+
+impl Interval {
+    /// The interval with `open` groups (bounds computed) and the `closed` bound; the groups at
+    /// or above `close_at` (mm) join `closed`.
+    fn new(edge: usize, t: (Real, Real), mut open: Vec<Open>, mut closed: Real, close_at: Real) -> Self {
+        open.retain(|o| {
+            let keep = o.bound < close_at;
+            if !keep {
+                closed = closed.min(o.bound);
+            }
+            keep
+        });
+        let bound = open.iter().map(|o| o.bound).fold(closed, Real::min);
+        Self { edge, t, open, closed, bound }
+    }
 }
 
 impl PartialEq for Interval {
@@ -112,87 +137,62 @@ impl RowGroups {
     fn movements(&self, dq: &[Real]) -> Vec<Real> {
         self.rates.chunks(self.dof.max(1)).map(|r| r.iter().zip(dq).map(|(r, d)| r * d.abs()).sum()).collect()
     }
-
-    /// The mask measuring the groups marked in `active`, when the groups can be measured alone.
-    fn mask(&self, model: &CollisionModel, active: &[bool]) -> Option<RowMask> {
-        let parts = self.parts.as_ref()?;
-        let r = model.robot_bodies()?;
-        let mut mask = RowMask { links: vec![false; r.groups.len()], blocks: vec![false; r.pair_blocks.len()] };
-        for (part, on) in parts.iter().zip(active) {
-            match part {
-                Ok(k) => mask.links[*k] = *on,
-                Err(k) => mask.blocks[*k] = *on,
-            }
-        }
-        Some(mask)
-    }
 }
 
-/// The configurations measured so far: per measurement, each group's clearance (mm; NaN for a
-/// group not measured there).
-struct Measured<'m> {
+/// Measures groups of rows at configurations.
+struct Probe<'m> {
     model: &'m CollisionModel,
     groups: RowGroups,
-    values: Vec<Real>,
     /// Below this (mm), the smallest row is the exact smallest distance.
     exact_below: Real,
+    /// For a ball robot, the link groups and pair blocks to measure (cleared after each use).
+    mask: Option<RowMask>,
     pts: Vec<Vector>,
     clear: Clearances,
 }
 
-impl Measured<'_> {
-    /// Measures the groups marked in `active` (all without it) at `q` (rad): the
-    /// measurement's index and the exact smallest clearance (mm) of the groups measured, or,
-    /// when that is not known exactly, of the configuration; `None` when the model has nothing
-    /// to measure.
-    fn measure(&mut self, q: &[Real], active: Option<&[bool]>) -> Option<(usize, Real)> {
-        let mask = active.and_then(|a| self.groups.mask(self.model, a));
-        match &mask {
-            Some(m) => self.model.marked_clearances_into(q, &mut self.pts, m, &mut self.clear),
-            None => self.model.clearances_into(q, &mut self.pts, &mut self.clear),
+impl Probe<'_> {
+    /// Measures `q` (rad): into `values`, the clearance (mm) of each group of `which` (every
+    /// group when `None`), in that order; returns the exact smallest clearance of the groups
+    /// measured, or, when that is not known exactly, of the configuration; `None` when the
+    /// model has nothing to measure.
+    fn measure(&mut self, q: &[Real], which: Option<&[Open]>, values: &mut Vec<Real>) -> Option<Real> {
+        let masked = match (which, self.mask.as_mut(), self.groups.parts.as_ref()) {
+            (Some(open), Some(mask), Some(parts)) => {
+                for o in open {
+                    match parts[o.group] {
+                        Ok(k) => mask.links[k] = true,
+                        Err(k) => mask.blocks[k] = true,
+                    }
+                }
+                self.model.marked_clearances_into(q, &mut self.pts, mask, &mut self.clear);
+                mask.links.fill(false);
+                mask.blocks.fill(false);
+                true
+            }
+            _ => false,
+        };
+        if !masked {
+            self.model.clearances_into(q, &mut self.pts, &mut self.clear);
         }
         let (body, pair) = (&self.clear.capsule, &self.clear.pair);
         let row = |k: usize| if k < body.len() { body[k] } else { pair[k - body.len()] };
-        let index = self.values.len() / self.groups.ranges.len().max(1);
-        let mut smallest = Real::INFINITY;
-        for (g, &(a, b)) in self.groups.ranges.iter().enumerate() {
-            let value = if mask.is_none() || active.is_some_and(|on| on[g]) {
-                let v = (a..b).map(row).fold(Real::INFINITY, Real::min);
-                smallest = smallest.min(v);
-                v
-            } else {
-                Real::NAN
-            };
-            self.values.push(value);
+        let ranges = &self.groups.ranges;
+        let value = |g: usize| (ranges[g].0..ranges[g].1).map(row).fold(Real::INFINITY, Real::min);
+        values.clear();
+        match which {
+            Some(open) => values.extend(open.iter().map(|o| value(o.group))),
+            None => values.extend((0..ranges.len()).map(value)),
         }
-        let exact = if smallest < self.exact_below { Some(smallest) } else { self.model.smallest_distance(q) };
-        exact.map(|e| (index, e))
-    }
-
-    fn at(&self, index: usize, group: usize) -> Real {
-        self.values[index * self.groups.ranges.len() + group]
-    }
-
-    /// Per group, the bound (mm) over an interval of `span` between measurements `ends` whose
-    /// groups move at most `moved` (mm) over the whole edge, never below `parent`'s.
-    fn bounds(&self, ends: (usize, usize), moved: &[Real], span: Real, parent: Option<&[Real]>) -> Vec<Real> {
-        (0..self.groups.ranges.len())
-            .map(|g| {
-                let (ca, cb) = (self.at(ends.0, g), self.at(ends.1, g));
-                let own = (0.5 * (ca + cb - span * moved[g])).min(ca).min(cb);
-                match parent {
-                    Some(p) if own.is_nan() => p[g],
-                    Some(p) => own.max(p[g]),
-                    None => own,
-                }
-            })
-            .collect()
+        let smallest = values.iter().copied().fold(Real::INFINITY, Real::min);
+        if smallest < self.exact_below { Some(smallest) } else { self.model.smallest_distance(q) }
     }
 }
 
-/// The smallest of `bounds` (mm).
-fn lowest(bounds: &[Real]) -> Real {
-    bounds.iter().copied().fold(Real::INFINITY, Real::min)
+/// The bound (mm) of a group with clearances `c` at an interval's ends that moves at most
+/// `moved` (mm) over it.
+fn group_bound(c: (Real, Real), moved: Real) -> Real {
+    (0.5 * (c.0 + c.1 - moved)).min(c.0).min(c.1)
 }
 
 /// A lower bound (mm) on the clearance of `model` along the straight joint motions between
@@ -200,51 +200,67 @@ fn lowest(bounds: &[Real]) -> Real {
 pub fn min_clearance_bound(model: &CollisionModel, joints: &[Vec<Real>]) -> Option<Real> {
     let bound = MotionBound::for_model(model);
     let groups = RowGroups::new(model, &RowRates::new(model, &bound));
-    let mut measured = Measured {
-        model,
-        groups,
-        values: Vec::new(),
-        exact_below: model.clearances_exact_below(),
-        pts: Vec::new(),
-        clear: Clearances::default(),
-    };
+    let mask = groups
+        .parts
+        .as_ref()
+        .and_then(|_| model.robot_bodies())
+        .map(|r| RowMask { links: vec![false; r.groups.len()], blocks: vec![false; r.pair_blocks.len()] });
+    let exact_below = model.clearances_exact_below();
+    let mut probe = Probe { model, groups, exact_below, mask, pts: Vec::new(), clear: Clearances::default() };
     let mut smallest = Real::INFINITY;
     let mut at_waypoints = Vec::with_capacity(joints.len());
+    let mut values = Vec::new();
     for q in joints {
-        let (index, c) = measured.measure(q, None)?;
-        smallest = smallest.min(c);
-        at_waypoints.push(index);
+        smallest = smallest.min(probe.measure(q, None, &mut values)?);
+        at_waypoints.push(values.clone());
     }
     let deltas: Vec<Vec<Real>> =
         joints.windows(2).map(|w| w[1].iter().zip(&w[0]).map(|(b, a)| b - a).collect()).collect();
-    let moved: Vec<Vec<Real>> = deltas.iter().map(|d| measured.groups.movements(d)).collect();
+    let moved: Vec<Vec<Real>> = deltas.iter().map(|d| probe.groups.movements(d)).collect();
+    let close_at = |smallest: Real| smallest - TOLERANCE_MM;
     let mut heap: BinaryHeap<Interval> = (0..deltas.len())
         .map(|edge| {
-            let ends = (at_waypoints[edge], at_waypoints[edge + 1]);
-            let groups = measured.bounds(ends, &moved[edge], 1.0, None);
-            Interval { edge, t: (0.0, 1.0), ends, bound: lowest(&groups), groups }
+            let (a, b) = (&at_waypoints[edge], &at_waypoints[edge + 1]);
+            let open = (0..a.len())
+                .map(|group| {
+                    let ends = (a[group], b[group]);
+                    Open { group, ends, bound: group_bound(ends, moved[edge][group]) }
+                })
+                .collect();
+            Interval::new(edge, (0.0, 1.0), open, Real::INFINITY, close_at(smallest))
         })
         .collect();
     let mut q = vec![0.0; joints.first().map_or(0, Vec::len)];
     for _ in 0..MAX_SPLITS {
         let Some(worst) = heap.pop() else { break };
-        if worst.bound >= smallest - TOLERANCE_MM {
+        if worst.bound >= close_at(smallest) {
             heap.push(worst);
             break;
         }
+        // A group whose bound is already within the tolerance stays so in every part of the
+        // interval (the bounds only rise, the smallest measured only falls): it is closed, and
+        // no longer measured.
+        let worst = Interval::new(worst.edge, worst.t, worst.open, worst.closed, close_at(smallest));
         let mid = 0.5 * (worst.t.0 + worst.t.1);
         for ((x, a), d) in q.iter_mut().zip(&joints[worst.edge]).zip(&deltas[worst.edge]) {
             *x = a + mid * d;
         }
-        // A group whose bound is already within the tolerance stays so in every part of the
-        // interval (the bounds only rise, the smallest measured only falls): it is not measured.
-        let active: Vec<bool> = worst.groups.iter().map(|b| *b < smallest - TOLERANCE_MM).collect();
-        let (middle, c_mid) = measured.measure(&q, Some(&active))?;
-        smallest = smallest.min(c_mid);
+        smallest = smallest.min(probe.measure(&q, Some(&worst.open), &mut values)?);
         let half = 0.5 * (worst.t.1 - worst.t.0);
-        for (t, ends) in [((worst.t.0, mid), (worst.ends.0, middle)), ((mid, worst.t.1), (middle, worst.ends.1))] {
-            let groups = measured.bounds(ends, &moved[worst.edge], half, Some(&worst.groups));
-            heap.push(Interval { edge: worst.edge, t, ends, bound: lowest(&groups), groups });
+        let moved = &moved[worst.edge];
+        for left in [true, false] {
+            let open = worst
+                .open
+                .iter()
+                .zip(&values)
+                .map(|(o, &c)| {
+                    let ends = if left { (o.ends.0, c) } else { (c, o.ends.1) };
+                    // The parent's bound holds on each half too.
+                    Open { group: o.group, ends, bound: group_bound(ends, half * moved[o.group]).max(o.bound) }
+                })
+                .collect();
+            let t = if left { (worst.t.0, mid) } else { (mid, worst.t.1) };
+            heap.push(Interval::new(worst.edge, t, open, worst.closed, close_at(smallest)));
         }
     }
     let lowest = heap.peek().map_or(smallest, |i| i.bound);
