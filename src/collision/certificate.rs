@@ -26,7 +26,9 @@
 //! `|p − o_j| ≤ R_{b,j} = Σ_{m=j+1}^{k-1} |t_m| + |c_b| + r_b`, in every configuration. Its
 //! speed from joint `j` is `|q̇_j| · dist(p, axis_j) ≤ |q̇_j| · R_{b,j}`, so along the straight
 //! motion it moves at most `Σ_j R_{b,j} |Δq_j|` (mm), the same bound as above; joints `j ≥ k`
-//! do not move it (`R_{b,j} = 0`). A prismatic joint `j` slides frames `j + 1 …` along its
+//! do not move it (`R_{b,j} = 0`). For a body on frame `j + 1` itself (`k = j + 1`), its
+//! centre `c_b` is fixed in the frame joint `j` turns, and its distance from the axis,
+//! `|c_b − (c_b · a_j) a_j|`, replaces `|c_b|` (a ball on the axis does not move). A prismatic joint `j` slides frames `j + 1 …` along its
 //! axis: every point after it moves by exactly the slide, `R_{b,j} = 1000` mm per m (no lever
 //! arm), and a slide between a revolute joint and a body lengthens the lever by at most its
 //! largest position, which `R_{b,j}` adds. A mimic joint moves with its master's variable,
