@@ -14,7 +14,7 @@ per request: what the HTTP path adds around the plan, however loaded the machine
 answer's body size. The request body is encoded before
 the clock starts; the answer is parsed after it stops. Stops the server by its PID.
 
-    scripts/mbm_http.py [--eyrie target/release/eyrie] [--limit N] [--forms F,...] DIR...
+    scripts/mbm_http.py [--eyrie target/release/eyrie] [--limit N] [--forms F,...] [--registered] DIR...
 """
 
 import argparse
@@ -74,6 +74,8 @@ def main():
     parser.add_argument("--eyrie", default="target/release/eyrie")
     parser.add_argument("--limit", type=int)
     parser.add_argument("--forms", default="samples,waypoints,none")
+    parser.add_argument("--registered", action="store_true",
+                        help="register the URDF once (PUT /v1/arms/mbm-ur5) and name it in each plan")
     args = parser.parse_args()
     forms = args.forms.split(",")
     bench = args.dirs[0].parent
@@ -89,7 +91,7 @@ def main():
             request_file = folder / scene_file.name.replace("scene", "request")
             start, goal = endpoints(yaml.safe_load(request_file.read_text()))
             scene = yaml.safe_load(scene_file.read_text())
-            body = {"arm": arm, "mode": "arm", "start": {"joints": start}, "goal": {"joints": goal},
+            body = {"arm": "mbm-ur5" if args.registered else arm, "mode": "arm", "start": {"joints": start}, "goal": {"joints": goal},
                     "planning_scene": scene, "seed": 0, "deadline_ms": 10000}
             bodies = {}
             for form in forms:
@@ -109,6 +111,10 @@ def main():
                 break
             except OSError:
                 time.sleep(0.05)
+        if args.registered:
+            put = urllib.request.Request(base + "/v1/arms/mbm-ur5", data=json.dumps(arm).encode(), method="PUT",
+                                         headers={"content-type": "application/json"})
+            urllib.request.urlopen(put, timeout=60).read()
         stats = {form: {"times": [], "added": [], "served": [], "transport": [], "bytes": [], "failed": 0}
                  for form in forms}
         # One kept-alive connection, as a cell controller holds one.
