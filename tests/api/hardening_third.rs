@@ -144,13 +144,28 @@ async fn an_event_stream_outlives_the_idle_timeout() {
     let mut stream = TcpStream::connect(addr).await.expect("connects");
     let request = format!("GET /v1/jobs/{id}/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
     stream.write_all(request.as_bytes()).await.expect("writes");
-    let end = Instant::now() + Duration::from_millis(1500);
+    let opened = Instant::now();
+    let end = opened + Duration::from_millis(1500);
     let mut received = 0usize;
+    let mut tail: Vec<u8> = Vec::new();
     let mut chunk = [0u8; 4096];
     while Instant::now() < end {
         match tokio::time::timeout(Duration::from_millis(500), stream.read(&mut chunk)).await {
-            Ok(Ok(0) | Err(_)) => panic!("the stream was closed after {received} bytes"),
-            Ok(Ok(n)) => received += n,
+            Ok(Ok(0) | Err(_)) => {
+                // Only the job's end may end the stream, and it outlived the idle timeout.
+                let text = String::from_utf8_lossy(&tail);
+                let finished =
+                    ["event: succeeded", "event: failed", "event: cancelled"].iter().any(|e| text.contains(e));
+                assert!(finished, "the stream was closed after {received} bytes, before the job ended");
+                assert!(opened.elapsed() > Duration::from_millis(300), "the job ended before the idle timeout");
+                break;
+            }
+            Ok(Ok(n)) => {
+                received += n;
+                tail.extend_from_slice(&chunk[..n]);
+                let keep = tail.len().saturating_sub(65_536);
+                tail.drain(..keep);
+            }
             Err(_) => {}
         }
     }
