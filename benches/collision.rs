@@ -42,7 +42,7 @@ fn problem(k: usize) -> (CollisionModel, Vec<f64>, Vec<f64>) {
         ..PlanRequest::default()
     };
     let valid = validate(&req).expect("a valid problem");
-    let robot = valid.robot.as_ref().expect("a URDF arm").model().clone();
+    let robot = valid.robot.urdf_model().expect("a URDF arm").clone();
     let model = CollisionModel::from_robot(&robot, &valid.obstacles, 0.0, true).with_solids(valid.solids.clone());
     (model, start, goal)
 }

@@ -32,11 +32,8 @@ const LAYERS: &[&[&str]] = &[
 /// Folders whose parts are layered too, lowest first (`mod` is the folder's `mod.rs`); parts
 /// not named here are only held to the no-circle rule.
 const FOLDER_LAYERS: &[(&str, &[&[&str]])] = &[
-    ("kinematics", &[&["error"], &["robot"], &["ik"], &["reach"], &["workspace"], &["mod"]]),
-    (
-        "motion",
-        &[&["error", "trajectory"], &["timing"], &["arm_kinematics"], &["endpoint"], &["search", "delivery"], &["mod"]],
-    ),
+    ("kinematics", &[&["error"], &["robot"], &["ik"], &["resolved"], &["reach"], &["workspace"], &["mod"]]),
+    ("motion", &[&["error", "trajectory"], &["timing"], &["endpoint"], &["search", "delivery"], &["mod"]]),
     (
         "api",
         &[

@@ -8,6 +8,7 @@
 pub mod error;
 pub mod ik;
 pub mod reach;
+pub mod resolved;
 pub mod robot;
 pub mod workspace;
 
@@ -15,12 +16,13 @@ pub use error::KinematicsError;
 pub use ik::types::{Branch, IkSolution, Unreachable, UnreachableCode};
 pub use ik::{IkMethod, IkResult, solve};
 pub use reach::{ReachKind, ReachModel, ReachVerdict, reach_check};
+pub use resolved::Robot;
 pub use robot::arm::{ArmSpec, DhConvention, DhJoint, JointLimit, ToolTransform};
 pub use robot::arm_input::{ArmInput, UrdfArm};
 pub use robot::builtin::builtin;
 pub use robot::chain::{ChainJoint, JointMotion, KinematicChain};
 pub use robot::fk::{flange_pose, joint_frames, link_polyline, tool_pose};
 pub use robot::frame::Frame;
+pub use robot::joint_bounds::JointBounds;
 pub use robot::model::{PlacedShape, RobotLink, RobotModel, SelfContact};
-pub use robot::plan_robot::PlanRobot;
 pub use workspace::{WorkspaceReport, sweep, sweep_until};

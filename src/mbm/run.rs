@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use super::validity::configuration_free;
 use super::{MbmProblem, MbmReport, MbmRow, joint_path_length, summarise};
-use crate::kinematics::robot::plan_robot::{PlanRobot, planning_robot};
+use crate::kinematics::Robot;
 use crate::kinematics::{ArmInput, RobotModel};
 use crate::math::Real;
 use crate::optimize::RunControl;
@@ -54,10 +54,10 @@ fn describe(e: &PlanError) -> String {
 
 /// The scene's world, and for a URDF arm the robot with the scene's robot part applied, as
 /// the plan resolves them.
-fn scene_world(arm: &ArmInput, problem: &MbmProblem) -> Result<(World, Option<PlanRobot>), PlanError> {
-    let (_, plan_robot) = planning_robot(Some(arm))?;
-    let world = resolve_for(&[], Some(&problem.planning_scene), plan_robot.as_ref())?;
-    let scened = plan_robot.map(|r| r.with_scene(&world.robot)).transpose()?;
+fn scene_world(arm: &ArmInput, problem: &MbmProblem) -> Result<(World, Robot), PlanError> {
+    let robot = Robot::resolve(Some(arm))?;
+    let world = resolve_for(&[], Some(&problem.planning_scene), Some(&robot))?;
+    let scened = robot.with_scene(&world.robot)?;
     Ok((world, scened))
 }
 
@@ -67,7 +67,7 @@ fn invalid_reason(arm: &ArmInput, robot: &RobotModel, problem: &MbmProblem) -> O
         Ok(resolved) => resolved,
         Err(e) => return Some(describe(&e)),
     };
-    let model = scened.as_ref().map_or(robot, |r| r.model());
+    let model = scened.urdf_model().unwrap_or(robot);
     for (name, q) in [("start", &problem.start), ("goal", &problem.goal)] {
         if let Err(e) = robot.validate_joints(name, q) {
             return Some(describe(&e.into()));

@@ -4,9 +4,8 @@
 use serde_json::json;
 
 use super::MotionError;
-pub use super::arm_kinematics::Kinematics;
 use crate::collision::model::CollisionModel;
-use crate::kinematics::UnreachableCode;
+use crate::kinematics::{Robot, UnreachableCode};
 use crate::math::{Iso3, Real, UnitQuat, Vec3};
 use crate::vocabulary::Endpoint;
 
@@ -22,15 +21,14 @@ pub fn quaternion(q: [Real; 4]) -> UnitQuat {
 
 /// The joint vector (rad) of endpoint `which` (`start` or `goal`). A pose is solved by IK with
 /// `seed` (rad) ordering the solutions and `orientation` used when the pose has none.
-pub fn resolve_joints<'a>(
-    kin: impl Into<Kinematics<'a>>,
+pub fn resolve_joints(
+    kin: &Robot,
     model: &CollisionModel,
     endpoint: &Endpoint,
     which: &'static str,
     seed: Option<&[Real]>,
     orientation: Option<UnitQuat>,
 ) -> Result<Vec<Real>, MotionError> {
-    let kin = kin.into();
     if let Some(q) = &endpoint.joints {
         kin.validate_joints(&format!("{which}.joints"), q)?;
         return Ok(q.clone());
@@ -60,6 +58,6 @@ pub fn resolve_joints<'a>(
 }
 
 /// The tool orientation of joint vector `q` (rad).
-pub fn orientation_of<'a>(kin: impl Into<Kinematics<'a>>, q: &[Real]) -> UnitQuat {
-    kin.into().tool_pose(q).rotation
+pub fn orientation_of(kin: &Robot, q: &[Real]) -> UnitQuat {
+    kin.tool_pose(q).rotation
 }

@@ -2,7 +2,6 @@
 //! ([`timing`]) → verified and delivered ([`delivery`]), checked against the world model of
 //! [`crate::collision`].
 
-pub mod arm_kinematics;
 pub mod delivery;
 pub mod endpoint;
 pub mod error;

@@ -82,23 +82,19 @@ pub(super) fn check_self_collision(robot: &RobotModel, start: &[Real], goal: &[R
 
 /// Plans `ctx`'s request in arm mode.
 pub fn plan_arm_mode(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
-    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
-    let robot = valid.robot.as_ref();
+    let (request, valid, kin) = (ctx.request, ctx.valid, ctx.robot);
+    let bounds = kin.bounds();
     let model = ctx.model();
-    let kin = ctx.kinematics();
     let start_hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), start_hint)?;
     let goal = resolve_joints(kin, model, &valid.goal, "goal", Some(&start), Some(orientation_of(kin, &start)))?;
-    super::size::check_samples(request, arm, &start, &goal)?;
+    super::size::check_samples(request, bounds, &start, &goal)?;
     if request.self_collision {
-        match robot {
-            Some(r) => check_self_collision(r.model(), &start, &goal)?,
-            None => check_self_collision(&RobotModel::from_dh(arm), &start, &goal)?,
-        }
+        check_self_collision(&kin.link_model(), &start, &goal)?;
     }
-    let plan = plan_arm(arm, model, &start, &goal, &ctx.arm_settings(), control)?;
+    let plan = plan_arm(bounds, model, &start, &goal, &ctx.arm_settings(), control)?;
     let delivered = deliver_certified(
-        arm,
+        bounds,
         model,
         &plan.joints,
         plan.min_clearance,
@@ -130,7 +126,7 @@ pub fn plan_arm_mode(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Res
         tool_path: Some(delivered.tool_path),
         warnings,
         obstacles: valid.obstacles.clone(),
-        jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
+        jerk_limit: bounds.jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
         refine_evaluations: 0,
         shapes: Vec::new(),
         segments: None,

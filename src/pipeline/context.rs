@@ -1,5 +1,5 @@
 //! One plan's context, built once by [`super::execute`] and passed to the mode that plans it:
-//! the request and its validated form, the arm it plans with, the collision model of its
+//! the request and its validated form, the robot it plans with, the collision model of its
 //! motions (built once, on first use), the optimiser settings of arm mode, the clock and the
 //! deadline.
 
@@ -9,9 +9,9 @@ use std::time::{Duration, Instant};
 use super::validated::Validated;
 use super::{PlanRequest, PlanSpec};
 use crate::collision::model::CollisionModel;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::Robot;
+use crate::kinematics::resolved::RobotForm;
 use crate::math::Real;
-use crate::motion::endpoint::Kinematics;
 use crate::motion::search::arm_plan::ArmSettings;
 
 /// What every stage of one plan reads.
@@ -20,8 +20,8 @@ pub struct PlanContext<'a> {
     pub request: &'a PlanRequest,
     /// Its validated form.
     pub valid: &'a Validated,
-    /// The arm every motion is planned with ([`arm_for`]).
-    pub arm: ArmSpec,
+    /// The robot every motion is planned with (resolved by validation).
+    pub robot: &'a Robot,
     /// The collision model of every motion, built on first use.
     model: OnceCell<CollisionModel>,
     /// When planning started.
@@ -37,7 +37,7 @@ impl<'a> PlanContext<'a> {
         Self {
             request,
             valid,
-            arm: arm_for(request, valid),
+            robot: &valid.robot,
             model: OnceCell::new(),
             started,
             deadline: request.deadline_ms.map(|ms| started + Duration::from_millis(ms)),
@@ -48,24 +48,16 @@ impl<'a> PlanContext<'a> {
     /// the D-H capsules and tool shapes; with the arm's self pairs when `self_collision` (the
     /// default).
     pub fn model(&self) -> &CollisionModel {
-        self.model.get_or_init(|| motion_model(self.request, self.valid, &self.arm))
+        self.model.get_or_init(|| motion_model(self.request, self.valid))
     }
 
-    /// The arm and the collision model, for a caller that keeps them past the plan.
-    pub fn into_arm_and_model(self) -> (ArmSpec, CollisionModel) {
+    /// The robot and the collision model, for a caller that keeps them past the plan.
+    pub fn into_robot_and_model(self) -> (Robot, CollisionModel) {
         let model = match self.model.into_inner() {
             Some(m) => m,
-            None => motion_model(self.request, self.valid, &self.arm),
+            None => motion_model(self.request, self.valid),
         };
-        (self.arm, model)
-    }
-
-    /// The kinematics of the arm: its URDF chain, else the D-H arm.
-    pub fn kinematics(&self) -> Kinematics<'_> {
-        match self.valid.robot.as_ref() {
-            Some(r) => Kinematics::Robot(r),
-            None => Kinematics::Dh(&self.arm),
-        }
+        (self.robot.clone(), model)
     }
 
     /// How arm mode searches: the request's optimiser, budget, seed, deadline and `refine`.
@@ -93,24 +85,13 @@ impl<'a> PlanContext<'a> {
     }
 }
 
-/// The arm `request` plans with: the validated arm, with the scenario's link radius when the
-/// request gives no arm.
-fn arm_for(request: &PlanRequest, valid: &Validated) -> ArmSpec {
-    let mut arm = valid.arm.clone();
-    // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.
-    if request.arm.is_none()
-        && let Some(r) = request.scenario.as_deref().and_then(crate::scenarios::find).and_then(|s| s.link_radius)
-    {
-        arm.link_radius = r;
-    }
-    arm
-}
-
-/// The collision model of `request`'s motions with `arm`.
-fn motion_model(request: &PlanRequest, valid: &Validated, arm: &ArmSpec) -> CollisionModel {
+/// The collision model of `request`'s motions with the validated robot.
+fn motion_model(request: &PlanRequest, valid: &Validated) -> CollisionModel {
     let (spheres, solids, clearance) = (&valid.obstacles, valid.solids.clone(), request.clearance);
-    match valid.robot.as_ref() {
-        Some(r) => CollisionModel::from_robot_among(r.model(), spheres, solids, clearance, request.self_collision),
-        None => CollisionModel::for_arm(arm, spheres, clearance, request.self_collision).with_solids(solids),
+    match valid.robot.form() {
+        RobotForm::Urdf(m) => CollisionModel::from_robot_among(m, spheres, solids, clearance, request.self_collision),
+        RobotForm::Dh(arm) => {
+            CollisionModel::for_arm(arm, spheres, clearance, request.self_collision).with_solids(solids)
+        }
     }
 }

@@ -7,17 +7,17 @@ use std::time::Instant;
 use super::PlanSpec;
 use super::context::PlanContext;
 use crate::collision::model::CollisionModel;
-use crate::kinematics::{ArmSpec, RobotModel};
+use crate::kinematics::{Robot, RobotModel};
 use crate::math::Real;
 use crate::motion::endpoint::{orientation_of, resolve_joints};
 
 /// An arm plan's geometry.
 #[derive(Debug, Clone)]
 pub struct PlanGeometry {
-    /// The arm as planned (the scenario's link radius applied).
-    pub arm: ArmSpec,
-    /// Its robot model: a URDF arm's links, or [`RobotModel::from_dh`] of `arm`.
-    pub robot: RobotModel,
+    /// The robot as planned (the scenario's link radius applied).
+    pub robot: Robot,
+    /// Its links: a URDF arm's model, or [`RobotModel::from_dh`] of the D-H arm.
+    pub links: RobotModel,
     /// The collision model of every motion (clearance, self pairs, solids).
     pub model: CollisionModel,
     /// The start's joints (rad), when they resolve.
@@ -32,18 +32,15 @@ impl PlanGeometry {
     pub fn of(spec: &PlanSpec) -> Self {
         let ctx = PlanContext::new(spec, Instant::now());
         let valid = ctx.valid;
-        let robot = match valid.robot.as_ref() {
-            Some(r) => r.model().clone(),
-            None => RobotModel::from_dh(&ctx.arm),
-        };
-        let (kin, model) = (ctx.kinematics(), ctx.model());
+        let links = ctx.robot.link_model().into_owned();
+        let (kin, model) = (ctx.robot, ctx.model());
         let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
         let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), hint).ok();
         let goal = start.as_ref().and_then(|s| {
             let hint = Some(orientation_of(kin, s));
             resolve_joints(kin, model, &valid.goal, "goal", Some(s), hint).ok()
         });
-        let (arm, model) = ctx.into_arm_and_model();
-        Self { arm, robot, model, start, goal }
+        let (robot, model) = ctx.into_robot_and_model();
+        Self { robot, links, model, start, goal }
     }
 }

@@ -41,7 +41,7 @@ fn run_spec(spec: &PlanSpec, control: &mut RunControl<'_>, started: Instant) -> 
     }?;
     result.shapes = valid.solids.specs().to_vec();
     // The world objects the allowed-collision matrix lets some links touch are shapes too.
-    let world_objects = valid.robot.as_ref().and_then(|r| r.scene()).map_or(&[][..], |s| &s.world_objects[..]);
+    let world_objects = valid.robot.scene().map_or(&[][..], |s| &s.world_objects[..]);
     result.shapes.extend(world_objects.iter().flat_map(|o| o.shapes.iter().cloned()));
     if !valid.scene_ignored.is_empty() {
         result.warnings.push(super::Warning {

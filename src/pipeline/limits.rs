@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::PlanError;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::math::Real;
 
 /// Largest velocity (rad/s), acceleration (rad/s²) or jerk (rad/s³) limit accepted.
@@ -41,24 +41,24 @@ fn check(field: &str, values: &[Real], dof: usize) -> Result<(), PlanError> {
 }
 
 impl JointRateLimits {
-    /// Checks every given vector against `arm`'s joint count and returns the arm with them
-    /// in place of its own limits.
-    pub fn apply(&self, arm: &ArmSpec) -> Result<ArmSpec, PlanError> {
-        let mut arm = arm.clone();
-        let dof = arm.dof();
+    /// Checks every given vector against the joint count of `bounds` and returns the bounds
+    /// with them in place of their own.
+    pub fn apply(&self, bounds: &JointBounds) -> Result<JointBounds, PlanError> {
+        let mut bounds = bounds.clone();
+        let dof = bounds.dof();
         if let Some(v) = &self.max_velocity {
             check("limits.max_velocity", v, dof)?;
-            arm.max_velocity.clone_from(v);
+            bounds.velocity.clone_from(v);
         }
         if let Some(a) = &self.max_acceleration {
             check("limits.max_acceleration", a, dof)?;
-            arm.max_acceleration.clone_from(a);
+            bounds.acceleration.clone_from(a);
         }
         if let Some(j) = &self.max_jerk {
             check("limits.max_jerk", j, dof)?;
-            arm.max_jerk = Some(j.clone());
+            bounds.jerk = Some(j.clone());
         }
-        Ok(arm)
+        Ok(bounds)
     }
 }
 
@@ -68,11 +68,11 @@ mod tests {
 
     #[test]
     fn overrides_and_names_the_field_at_fault() {
-        let arm = ArmSpec::paper();
+        let arm = JointBounds::of_arm(&crate::kinematics::ArmSpec::paper());
         let limits = JointRateLimits { max_jerk: Some(vec![50.0; 6]), ..Default::default() };
         let out = limits.apply(&arm).expect("valid");
-        assert_eq!(out.max_jerk, Some(vec![50.0; 6]));
-        assert_eq!(out.max_velocity, arm.max_velocity);
+        assert_eq!(out.jerk, Some(vec![50.0; 6]));
+        assert_eq!(out.velocity, arm.velocity);
         let bad = JointRateLimits { max_acceleration: Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0]), ..Default::default() };
         let err = bad.apply(&arm).expect_err("negative");
         assert!(matches!(err, PlanError::InvalidRequest { ref field, .. } if field == "limits.max_acceleration[2]"));

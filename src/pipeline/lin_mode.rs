@@ -9,11 +9,11 @@ use super::context::PlanContext;
 use super::{Endpoint, PathReport, PlanError, PlanResult};
 use crate::collision::clearance_bound::min_clearance_bound;
 use crate::collision::model::CollisionModel;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::Robot;
 use crate::math::{Iso3, Real, Vec3};
 use crate::motion::delivery::deliver::Delivered;
 use crate::motion::delivery::lin::{LinFailure, LinReason, LinSettings, Line, plan_lin as plan_line};
-use crate::motion::endpoint::{Kinematics, orientation_of, quaternion, resolve_joints};
+use crate::motion::endpoint::{orientation_of, quaternion, resolve_joints};
 
 /// Joints (rad) within which the line's last sample counts as the goal's joint vector.
 const GOAL_JOINT_MATCH: Real = 1e-3;
@@ -32,7 +32,7 @@ fn failed(f: LinFailure) -> PlanError {
 /// The LIN motion from joints `start` (rad) to endpoint `goal` (a position alone keeps the
 /// start's orientation): its joint polyline and verified trajectory, the line, or why not.
 pub fn lin_motion(
-    (arm, kin): (&ArmSpec, Kinematics<'_>),
+    kin: &Robot,
     model: &CollisionModel,
     start: &[Real],
     goal: &Endpoint,
@@ -47,7 +47,7 @@ pub fn lin_motion(
         (None, None) => return Err(PlanError::invalid("goal", "needs `joints` or `position`")),
     };
     let line = Line { start: start_pose, goal: goal_pose };
-    let (joints, delivered) = plan_line(arm, kin, model, &line, start, settings).map_err(failed)?;
+    let (joints, delivered) = plan_line(kin, model, &line, start, settings).map_err(failed)?;
     if let (Some(goal), Some(last)) = (&goal.joints, joints.last()) {
         let off = goal.iter().zip(last).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
         if off > GOAL_JOINT_MATCH {
@@ -67,8 +67,7 @@ pub fn lin_motion(
 
 /// Plans `ctx`'s request as a LIN motion.
 pub fn plan_lin(ctx: &PlanContext<'_>) -> Result<PlanResult, PlanError> {
-    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
-    let kin = ctx.kinematics();
+    let (request, valid, kin) = (ctx.request, ctx.valid, ctx.robot);
     let model = ctx.model();
     let hint = valid.goal.joints.as_deref().map(|q| orientation_of(kin, q));
     let start = resolve_joints(kin, model, &valid.start, "start", valid.goal.joints.as_deref(), hint)?;
@@ -78,7 +77,7 @@ pub fn plan_lin(ctx: &PlanContext<'_>) -> Result<PlanResult, PlanError> {
         dt: request.dt,
         max_tool_speed: request.max_tool_speed,
     };
-    let (joints, delivered, line) = lin_motion((arm, kin), model, &start, &valid.goal, &settings)?;
+    let (joints, delivered, line) = lin_motion(kin, model, &start, &valid.goal, &settings)?;
     let warnings = super::arm_mode::dt_warning(request.dt, delivered.dt).into_iter().collect();
     let mut pts = Vec::new();
     let path = PathReport {
@@ -102,7 +101,7 @@ pub fn plan_lin(ctx: &PlanContext<'_>) -> Result<PlanResult, PlanError> {
         convergence: Vec::new(),
         evaluations: 0,
         elapsed_ms: ctx.elapsed_ms(),
-        jerk_limit: arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
+        jerk_limit: kin.bounds().jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect()),
         trajectory: Some(delivered.trajectory),
         tool_path: Some(delivered.tool_path),
         warnings,

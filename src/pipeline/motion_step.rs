@@ -8,27 +8,20 @@ use crate::motion::delivery::follow::{FollowSettings, follow_point_path_among};
 
 /// Attaches the arm's motion along `result.path` to `result`.
 pub fn attach_motion(ctx: &PlanContext<'_>, result: &mut PlanResult) -> Result<(), PlanError> {
-    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
+    let (request, valid, robot) = (ctx.request, ctx.valid, ctx.robot);
     let settings = FollowSettings {
         velocity_scaling: request.velocity_scaling,
         acceleration_scaling: request.acceleration_scaling,
         dt: request.dt,
         clearance: request.clearance,
     };
-    match follow_point_path_among(
-        (arm, ctx.kinematics()),
-        &result.path.points,
-        &valid.start,
-        &valid.goal,
-        ctx.model(),
-        &settings,
-    ) {
+    match follow_point_path_among(robot, &result.path.points, &valid.start, &valid.goal, ctx.model(), &settings) {
         Ok(motion) => {
             result.path.joints = Some(motion.joints);
             result.trajectory = Some(motion.delivered.trajectory);
             result.tool_path = Some(motion.delivered.tool_path);
             let scaling = request.acceleration_scaling;
-            result.jerk_limit = arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * scaling).collect());
+            result.jerk_limit = robot.bounds().jerk.as_ref().map(|j| j.iter().map(|x| x * scaling).collect());
         }
         Err(warning) => result.warnings.push(warning),
     }

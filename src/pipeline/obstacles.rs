@@ -7,7 +7,7 @@ use crate::geometry::scene::from_planning_scene_for;
 use crate::geometry::scene_robot::SceneRobot;
 use crate::geometry::solids::Split;
 use crate::geometry::{GeometryError, Obstacle, Solids, Sphere};
-use crate::kinematics::PlanRobot;
+use crate::kinematics::Robot;
 use crate::limits::{MAX_COORDINATE_MM, MAX_OBSTACLES, MAX_TRIANGLES};
 use crate::math::Real;
 
@@ -42,13 +42,13 @@ pub fn resolve(obstacles: &[Obstacle], planning_scene: Option<&serde_json::Value
 pub fn resolve_for(
     obstacles: &[Obstacle],
     planning_scene: Option<&serde_json::Value>,
-    robot: Option<&PlanRobot>,
+    robot: Option<&Robot>,
 ) -> Result<World, PlanError> {
     let mut all: Vec<(String, Obstacle)> =
         obstacles.iter().enumerate().map(|(i, o)| (format!("obstacles[{i}]"), o.clone())).collect();
     let (mut ignored, mut robot_part) = (Vec::new(), SceneRobot::default());
     if let Some(scene) = planning_scene {
-        let is_link = |name: &str| robot.is_some_and(|r| r.model().link_index(name).is_some());
+        let is_link = |name: &str| robot.and_then(Robot::urdf_model).is_some_and(|m| m.link_index(name).is_some());
         let converted = from_planning_scene_for("planning_scene", scene, &is_link)?;
         all.extend(converted.obstacles);
         ignored = converted.ignored;

@@ -6,18 +6,12 @@
 use super::PlanError;
 use crate::geometry::ShapeKind;
 use crate::geometry::scene_robot::SceneRobot;
-use crate::kinematics::{ArmSpec, PlanRobot};
+use crate::kinematics::Robot;
 
-/// `arm` and `robot` with `scene` applied; `ignored` gets what a D-H arm cannot use.
-pub fn apply_scene(
-    mut arm: ArmSpec,
-    robot: Option<PlanRobot>,
-    scene: &SceneRobot,
-    ignored: &mut Vec<String>,
-) -> Result<(ArmSpec, Option<PlanRobot>), PlanError> {
-    if let Some(robot) = robot {
-        return Ok((arm, Some(robot.with_scene(scene)?)));
-    }
+/// `robot` with `scene` applied; `ignored` gets what a D-H arm cannot use.
+pub fn apply_scene(robot: Robot, scene: &SceneRobot, ignored: &mut Vec<String>) -> Result<Robot, PlanError> {
+    let Some(dh) = robot.dh_arm() else { return Ok(robot.with_scene(scene)?) };
+    let mut arm = dh.clone();
     let flange = format!("link_{}", arm.dh.len());
     for object in &scene.attached {
         let on_tool = object.link == "tool" || (object.link == flange && arm.tool.is_none());
@@ -51,5 +45,5 @@ pub fn apply_scene(
     if !scene.padding.is_empty() {
         ignored.push("planning_scene.link_padding (a D-H arm's capsules have their own link_radius)".to_owned());
     }
-    Ok((arm, None))
+    Ok(robot.with_dh_arm(|a| *a = arm))
 }

@@ -12,13 +12,12 @@ use super::context::PlanContext;
 use super::lin_mode::lin_motion;
 use super::segment::motion_of;
 use super::{Mode, Motion, PathReport, PlanError, PlanRequest, PlanResult, Segment, SegmentReport, Warning};
-use crate::kinematics::RobotModel;
 use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
 use crate::motion::delivery::deliver::{Delivered, deliver};
 use crate::motion::delivery::lin::LinSettings;
 use crate::motion::delivery::sequence::{BLEND_SCALE, ComposeError, Composition, Part, SequenceLimits, compose};
-use crate::motion::endpoint::{Kinematics, orientation_of, resolve_joints};
+use crate::motion::endpoint::{orientation_of, resolve_joints};
 use crate::motion::search::arm_plan::plan_arm;
 use crate::optimize::RunControl;
 
@@ -93,9 +92,8 @@ fn too_many_samples(request: &PlanRequest, samples: usize) -> PlanError {
 
 /// Plans `request`'s `segments` (validated) as one trajectory.
 pub fn plan_sequence(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Result<PlanResult, PlanError> {
-    let (request, valid, arm) = (ctx.request, ctx.valid, &ctx.arm);
+    let (request, valid, kin) = (ctx.request, ctx.valid, ctx.robot);
     let segments = request.segments.as_deref().unwrap_or_default();
-    let kin = ctx.kinematics();
     let model = ctx.model();
     let first_goal = segments.first().and_then(|s| s.goal.joints.as_deref());
     let hint = first_goal.map(|q| orientation_of(kin, q));
@@ -128,7 +126,7 @@ pub fn plan_sequence(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Res
         planned.push(step);
     }
     let jerk: Option<Vec<Real>> =
-        arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect());
+        kin.bounds().jerk.as_ref().map(|j| j.iter().map(|x| x * request.acceleration_scaling).collect());
     let limits = SequenceLimits {
         velocity_scaling: request.velocity_scaling,
         acceleration_scaling: request.acceleration_scaling,
@@ -148,7 +146,7 @@ pub fn plan_sequence(ctx: &PlanContext<'_>, control: &mut RunControl<'_>) -> Res
                 blend_radius: s.blend_radius,
             })
             .collect();
-        compose(arm, model, &parts, &limits, ctx.deadline)
+        compose(kin.bounds(), model, &parts, &limits, ctx.deadline)
     };
     let score = |c: &Composition| {
         let kept = c.overlaps.iter().zip(segments).filter(|(m, s)| **m > 0 && s.blend_radius > 0.0).count();
@@ -258,7 +256,8 @@ fn plan_segment(
     near_blend: bool,
     control: &mut RunControl<'_>,
 ) -> Result<Planned, PlanError> {
-    let (request, arm, kin, model) = (ctx.request, &ctx.arm, ctx.kinematics(), ctx.model());
+    let (request, kin, model) = (ctx.request, ctx.robot, ctx.model());
+    let bounds = kin.bounds();
     let scalings = std::iter::once(1.0).chain(near_blend.then_some(BLEND_SCALE));
     if motion_of(request, segment) == Motion::Lin {
         let mut timed = Vec::new();
@@ -270,7 +269,7 @@ fn plan_segment(
                 dt: request.dt,
                 max_tool_speed: request.max_tool_speed,
             };
-            let (j, delivered, _) = lin_motion((arm, kin), model, previous, &segment.goal, &settings)?;
+            let (j, delivered, _) = lin_motion(kin, model, previous, &segment.goal, &settings)?;
             joints = j;
             timed.push(delivered);
         }
@@ -281,17 +280,14 @@ fn plan_segment(
     let orientation = Some(orientation_of(kin, previous));
     let goal = resolve_joints(kin, model, &segment.goal, "goal", Some(previous), orientation)?;
     if request.self_collision {
-        match kin {
-            Kinematics::Robot(r) => check_self_collision(r.model(), previous, &goal)?,
-            Kinematics::Dh(arm) => check_self_collision(&RobotModel::from_dh(arm), previous, &goal)?,
-        }
+        check_self_collision(&kin.link_model(), previous, &goal)?;
     }
-    let plan = plan_arm(arm, model, previous, &goal, &ctx.arm_settings(), control)?;
+    let plan = plan_arm(bounds, model, previous, &goal, &ctx.arm_settings(), control)?;
     let mut timed = Vec::new();
     for factor in scalings {
         let acc = request.acceleration_scaling * factor;
         let delivered =
-            deliver(arm, model, &plan.joints, request.velocity_scaling, acc, request.dt).map_err(|message| {
+            deliver(bounds, model, &plan.joints, request.velocity_scaling, acc, request.dt).map_err(|message| {
                 PlanError::PlanningFailed {
                     details: json!({ "stage": "trajectory", "waypoints": plan.joints.len() }),
                     message,

@@ -5,19 +5,19 @@
 
 use super::validated::Validated;
 use super::{Mode, PlanError, PlanRequest};
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::limits::{MAX_TRAJECTORY_POINTS, MIN_JOINT_ACCELERATION, MIN_JOINT_VELOCITY};
 use crate::math::Real;
 
 /// Refuses a scaled velocity below [`MIN_JOINT_VELOCITY`] rad/s or a scaled acceleration below
 /// [`MIN_JOINT_ACCELERATION`] rad/s², naming the arm's entry when it alone is too small, else the
 /// scaling factor.
-pub fn check_limits(request: &PlanRequest, arm: &ArmSpec) -> Result<(), PlanError> {
+pub fn check_limits(request: &PlanRequest, bounds: &JointBounds) -> Result<(), PlanError> {
     let sets = [
-        ("max_velocity", &arm.max_velocity, "velocity_scaling", request.velocity_scaling, MIN_JOINT_VELOCITY, "rad/s"),
+        ("max_velocity", &bounds.velocity, "velocity_scaling", request.velocity_scaling, MIN_JOINT_VELOCITY, "rad/s"),
         (
             "max_acceleration",
-            &arm.max_acceleration,
+            &bounds.acceleration,
             "acceleration_scaling",
             request.acceleration_scaling,
             MIN_JOINT_ACCELERATION,
@@ -64,13 +64,13 @@ pub fn min_jerk_time(distance: Real, j: Real) -> Real {
 /// both ends: every joint must cover at least its own distance, under its velocity and
 /// acceleration limits and, when the trajectory is jerk-limited, its jerk limit (scaled as the
 /// timing scales it, by `acceleration_scaling`).
-pub fn min_duration(request: &PlanRequest, arm: &ArmSpec, start: &[Real], goal: &[Real]) -> Real {
+pub fn min_duration(request: &PlanRequest, bounds: &JointBounds, start: &[Real], goal: &[Real]) -> Real {
     let (vs, acc) = (request.velocity_scaling, request.acceleration_scaling);
-    let jerk = |k: usize| arm.max_jerk.as_ref().and_then(|j| j.get(k)).map(|j| j * acc);
+    let jerk = |k: usize| bounds.jerk.as_ref().and_then(|j| j.get(k)).map(|j| j * acc);
     start
         .iter()
         .zip(goal)
-        .zip(arm.max_velocity.iter().zip(&arm.max_acceleration))
+        .zip(bounds.velocity.iter().zip(&bounds.acceleration))
         .enumerate()
         .map(|(k, ((s, g), (v, a)))| {
             let time = min_joint_time(g - s, v * vs, a * acc);
@@ -89,8 +89,13 @@ const TOO_MANY_SAMPLES: &str = "the motion takes at least";
 
 /// Refuses a request whose motion between joints `start` and `goal` would need more than
 /// [`MAX_TRAJECTORY_POINTS`] samples, naming `dt` (the field the client can change).
-pub fn check_samples(request: &PlanRequest, arm: &ArmSpec, start: &[Real], goal: &[Real]) -> Result<(), PlanError> {
-    let duration = min_duration(request, arm, start, goal);
+pub fn check_samples(
+    request: &PlanRequest,
+    bounds: &JointBounds,
+    start: &[Real],
+    goal: &[Real],
+) -> Result<(), PlanError> {
+    let duration = min_duration(request, bounds, start, goal);
     let samples = min_samples(duration, request.dt);
     if samples.is_finite() && samples <= MAX_TRAJECTORY_POINTS as Real {
         return Ok(());
@@ -115,7 +120,7 @@ pub fn is_too_many_samples(e: &PlanError) -> bool {
 /// endpoint's joints are only known after IK).
 pub fn min_answer_samples(request: &PlanRequest, valid: &Validated) -> Real {
     match (valid.mode, &valid.start.joints, &valid.goal.joints) {
-        (Mode::Arm, Some(s), Some(g)) => min_samples(min_duration(request, &valid.arm, s, g), request.dt),
+        (Mode::Arm, Some(s), Some(g)) => min_samples(min_duration(request, valid.robot.bounds(), s, g), request.dt),
         _ => 0.0,
     }
 }
@@ -123,6 +128,7 @@ pub fn min_answer_samples(request: &PlanRequest, valid: &Validated) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::ArmSpec;
 
     #[test]
     fn min_joint_time_matches_the_trapezoid_and_triangle_formulas() {
@@ -142,9 +148,9 @@ mod tests {
         let request = PlanRequest { dt: 0.001, ..PlanRequest::default() };
         // (32 / 1e-3)^(1/3) ≈ 31.7 s: 31,748 samples of 1 ms, where velocity and acceleration
         // alone would allow about 0.7 s.
-        let t = min_duration(&request, &jerky, &start, &goal);
+        let t = min_duration(&request, &JointBounds::of_arm(&jerky), &start, &goal);
         assert!((t - 32_000f64.cbrt()).abs() < 1e-9, "{t}");
-        assert!(min_duration(&request, &ArmSpec::default(), &start, &goal) < 1.0);
+        assert!(min_duration(&request, &JointBounds::of_arm(&ArmSpec::default()), &start, &goal) < 1.0);
     }
 
     #[test]
@@ -153,15 +159,15 @@ mod tests {
         let (start, goal) = (vec![0.0; 6], vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         let mut request = PlanRequest { velocity_scaling: 1e-3, dt: 0.001, ..PlanRequest::default() };
         // 1 rad at 3e-3 rad/s takes over 333 s: 333,000 samples of 1 ms.
-        let e = check_samples(&request, &arm, &start, &goal).expect_err("too many samples");
+        let e = check_samples(&request, &JointBounds::of_arm(&arm), &start, &goal).expect_err("too many samples");
         assert_eq!(e.field(), Some("dt"));
         request.dt = 0.01;
-        assert!(check_samples(&request, &arm, &start, &goal).is_ok(), "33,400 samples fit");
+        assert!(check_samples(&request, &JointBounds::of_arm(&arm), &start, &goal).is_ok(), "33,400 samples fit");
         request.velocity_scaling = 1e-300;
-        let e = check_limits(&request, &arm).expect_err("tiny scaling");
+        let e = check_limits(&request, &JointBounds::of_arm(&arm)).expect_err("tiny scaling");
         assert_eq!(e.field(), Some("velocity_scaling"));
         let tiny = ArmSpec { max_acceleration: vec![1e-51; 6], ..ArmSpec::default() };
-        let e = check_limits(&PlanRequest::default(), &tiny).expect_err("tiny arm limit");
+        let e = check_limits(&PlanRequest::default(), &JointBounds::of_arm(&tiny)).expect_err("tiny arm limit");
         assert_eq!(e.field(), Some("arm.max_acceleration[0]"));
     }
 }

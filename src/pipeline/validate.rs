@@ -4,8 +4,7 @@
 use super::validated::Validated;
 use super::{Bounds, Endpoint, Mode, PlanError, PlanRequest};
 use crate::geometry::Obstacle;
-use crate::kinematics::robot::fk::tool_pose;
-use crate::kinematics::{ArmSpec, PlanRobot};
+use crate::kinematics::{Robot, RobotModel};
 use crate::limits::{
     MAX_COORDINATE_MM, MAX_DT, MAX_EVALUATIONS, MAX_ITERATIONS, MAX_POPULATION, MAX_WAYPOINTS, MIN_DT,
 };
@@ -63,7 +62,7 @@ pub fn check_budget(request: &PlanRequest) -> Result<(), PlanError> {
     Ok(())
 }
 
-fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec, robot: Option<&PlanRobot>) -> Result<[Real; 3], PlanError> {
+fn check_endpoint(field: &str, e: &Endpoint, robot: &Robot) -> Result<[Real; 3], PlanError> {
     if let Some(q) = &e.quaternion {
         let norm = q.iter().map(|c| c * c).sum::<Real>().sqrt();
         if !norm.is_finite() || norm < 1e-9 || q.iter().any(|c| !c.is_finite()) {
@@ -98,12 +97,8 @@ fn check_endpoint(field: &str, e: &Endpoint, arm: &ArmSpec, robot: Option<&PlanR
             Ok(*p)
         }
         (None, Some(q)) => {
-            arm.validate_joints(&format!("{field}.joints"), q)?;
-            if let Some(r) = robot {
-                let o = r.flange(q).origin;
-                return Ok([o.x, o.y, o.z]);
-            }
-            let t = tool_pose(arm, q).translation.vector;
+            robot.validate_joints(&format!("{field}.joints"), q)?;
+            let t = robot.tool_pose(q).translation.vector;
             Ok([t.x, t.y, t.z])
         }
         (None, None) => Err(PlanError::invalid(field, "needs `position` or `joints`")),
@@ -124,23 +119,19 @@ fn check_bounds(bounds: &Bounds) -> Result<(), PlanError> {
 
 /// The link carrying the tool point, as collision reports number and name links: for a URDF
 /// arm the last link (document order) rigid with the chain's tip frame, for a D-H arm `tool`.
-fn tool_link(arm: &ArmSpec, robot: Option<&PlanRobot>) -> Option<(usize, String)> {
-    match robot {
-        Some(r) => {
-            let m = r.model();
-            m.links.iter().enumerate().rev().find(|(_, l)| l.frame == m.dof()).map(|(k, l)| (k, l.name.clone()))
-        }
-        None => Some((2 * arm.dof(), "tool".to_owned())),
+fn tool_link(robot: &Robot) -> Option<(usize, String)> {
+    match robot.urdf_model() {
+        Some(m) => m.links.iter().enumerate().rev().find(|(_, l)| l.frame == m.dof()).map(|(k, l)| (k, l.name.clone())),
+        None => Some((2 * robot.dof(), "tool".to_owned())),
     }
 }
 
 /// Replaces a named pose by its joint vector (the SRDF `group_state` of the URDF arm).
-fn resolve_named(field: &str, e: Endpoint, robot: Option<&PlanRobot>) -> Result<Endpoint, PlanError> {
+fn resolve_named(field: &str, e: Endpoint, model: Option<&RobotModel>) -> Result<Endpoint, PlanError> {
     let Some(name) = &e.named else { return Ok(e) };
     if e.joints.is_some() || e.position.is_some() {
         return Err(PlanError::invalid(field, "give one of `named`, `position` or `joints`"));
     }
-    let model = robot.map(PlanRobot::model);
     match model.and_then(|m| m.named_pose(name)) {
         Some(q) => Ok(Endpoint { joints: Some(q.to_vec()), named: None, ..e }),
         None => {
@@ -168,13 +159,16 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         None => None,
     };
     check_budget(request)?;
-    let (arm, robot) = crate::kinematics::robot::plan_robot::planning_robot(request.arm.as_ref())?;
-    let arm = match &request.limits {
-        Some(limits) => limits.apply(&arm)?,
-        None => arm,
+    let robot = Robot::resolve(request.arm.as_ref())?;
+    let robot = match &request.limits {
+        Some(limits) => {
+            let bounds = limits.apply(robot.bounds())?;
+            robot.with_bounds(bounds)
+        }
+        None => robot,
     };
     // A URDF arm plans in arm mode unless told otherwise; `segments` plan in arm mode.
-    let default_mode = if robot.is_some() { Mode::Arm } else { Mode::default() };
+    let default_mode = if robot.urdf_model().is_some() { Mode::Arm } else { Mode::default() };
     let mode = match request.segments {
         Some(_) => Mode::Arm,
         None => request.mode.or(scenario.map(|s| s.mode)).unwrap_or(default_mode),
@@ -191,8 +185,13 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         .clone()
         .or_else(|| scenario.map(|s| s.obstacles.iter().copied().map(Obstacle::from).collect()))
         .unwrap_or_default();
-    let mut world = super::obstacles::resolve_for(&obstacles, request.planning_scene.as_ref(), robot.as_ref())?;
-    let (arm, robot) = super::scene_arm::apply_scene(arm, robot, &world.robot, &mut world.ignored)?;
+    let mut world = super::obstacles::resolve_for(&obstacles, request.planning_scene.as_ref(), Some(&robot))?;
+    let robot = super::scene_arm::apply_scene(robot, &world.robot, &mut world.ignored)?;
+    // A built-in arm scenario fixes its capsule radius unless the request brings its own arm.
+    let robot = match scenario.and_then(|s| s.link_radius) {
+        Some(radius) if request.arm.is_none() => robot.with_dh_arm(|arm| arm.link_radius = radius),
+        _ => robot,
+    };
     let clearance = request.clearance;
     if !clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&clearance) {
         return Err(PlanError::invalid(
@@ -216,17 +215,17 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
             format!("must be between {MIN_TOOL_SPEED} and {MAX_TOOL_SPEED} mm/s, got {v}"),
         ));
     }
-    let start = resolve_named("start", start, robot.as_ref())?;
-    let goal = resolve_named("goal", goal, robot.as_ref())?;
-    super::size::check_limits(request, &arm)?;
-    let start_point = check_endpoint("start", &start, &arm, robot.as_ref())?;
+    let start = resolve_named("start", start, robot.urdf_model())?;
+    let goal = resolve_named("goal", goal, robot.urdf_model())?;
+    super::size::check_limits(request, robot.bounds())?;
+    let start_point = check_endpoint("start", &start, &robot)?;
     let goal_field = match &request.segments {
         Some(s) => format!("segments[{}].goal", s.len() - 1),
         None => "goal".to_owned(),
     };
-    let goal_point = check_endpoint(&goal_field, &goal, &arm, robot.as_ref())?;
+    let goal_point = check_endpoint(&goal_field, &goal, &robot)?;
     for (i, s) in request.segments.iter().flatten().enumerate() {
-        let point = check_endpoint(&format!("segments[{i}].goal"), &s.goal, &arm, robot.as_ref())?;
+        let point = check_endpoint(&format!("segments[{i}].goal"), &s.goal, &robot)?;
         if let Some((sphere, distance)) = world.containing(&point, clearance) {
             return Err(PlanError::invalid(
                 format!("segments[{i}].goal"),
@@ -235,11 +234,11 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
         }
     }
     if let (Some(s), Some(g)) = (&start.joints, &goal.joints) {
-        super::size::check_samples(request, &arm, s, g)?;
+        super::size::check_samples(request, robot.bounds(), s, g)?;
     }
     // In arm mode the tool point is on a link of the arm: name it.
     let (link, link_name) = match mode {
-        Mode::Arm => tool_link(&arm, robot.as_ref()).map_or((None, None), |(k, name)| (Some(k), Some(name))),
+        Mode::Arm => tool_link(&robot).map_or((None, None), |(k, name)| (Some(k), Some(name))),
         Mode::Point => (None, None),
     };
     if let Some((sphere, distance)) = world.containing(&start_point, clearance) {
@@ -250,7 +249,6 @@ pub fn validate(request: &PlanRequest) -> Result<Validated, PlanError> {
     }
     Ok(Validated {
         mode,
-        arm,
         start,
         goal,
         start_point,

@@ -3,7 +3,7 @@
 
 use super::{Bounds, Endpoint, Mode};
 use crate::geometry::{Solids, Sphere};
-use crate::kinematics::{ArmSpec, PlanRobot};
+use crate::kinematics::Robot;
 use crate::math::Real;
 
 /// A request after validation: everything resolved and checked.
@@ -11,8 +11,9 @@ use crate::math::Real;
 pub struct Validated {
     /// The mode to plan in.
     pub mode: Mode,
-    /// The arm (the paper's when the request has none).
-    pub arm: ArmSpec,
+    /// The robot, resolved once: the paper's arm when the request has none (with a built-in
+    /// scenario's capsule radius), with the request's `limits` and the scene's robot part.
+    pub robot: Robot,
     /// The endpoints as given (after the scenario's defaults).
     pub start: Endpoint,
     /// See `start`.
@@ -29,7 +30,4 @@ pub struct Validated {
     pub solids: Solids,
     /// Fields of `planning_scene` that were accepted but not used.
     pub scene_ignored: Vec<String>,
-    /// The URDF arm, when the request's `arm` is one (`arm` then carries its limits only).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub robot: Option<PlanRobot>,
 }

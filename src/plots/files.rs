@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::convergence::{bench_curves, bench_title};
-use super::{PlotError, convergence_svg, joints_svg, limits_arm, path_svg, plan_convergence_svg};
+use super::{PlotError, convergence_svg, figure_bounds, joints_svg, path_svg, plan_convergence_svg};
 use crate::benchmark::BenchReport;
 use crate::kinematics::ArmSpec;
 use crate::pipeline::PlanResult;
@@ -28,9 +28,9 @@ pub fn write_plan_plots(dir: &Path, result: &PlanResult, arm: Option<&ArmSpec>) 
         write(dir, "path.svg", &path_svg(result, &result.obstacles)?)?,
     ];
     if let Some(trajectory) = &result.trajectory {
-        let mut arm = limits_arm(arm, trajectory.joint_names.len());
-        arm.max_jerk.clone_from(&result.jerk_limit);
-        written.push(write(dir, "joints.svg", &joints_svg(trajectory, &arm)?)?);
+        let mut bounds = figure_bounds(arm, trajectory.joint_names.len());
+        bounds.jerk.clone_from(&result.jerk_limit);
+        written.push(write(dir, "joints.svg", &joints_svg(trajectory, &bounds)?)?);
     }
     Ok(written)
 }

@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::PlotError;
 use super::style::{self, AXIS, CAPTION, LABEL, Swatch};
-use crate::kinematics::{ArmSpec, JointLimit};
+use crate::kinematics::{ArmSpec, JointBounds, JointLimit};
 use crate::motion::Trajectory;
 
 /// Figure size (px).
@@ -56,36 +56,36 @@ impl Quantity {
         v.get(j).copied().unwrap_or(f64::NAN)
     }
 
-    /// Lower and upper limit of joint `j` on `arm`, when the arm has one.
-    fn limits(self, arm: &ArmSpec, j: usize) -> Option<(f64, f64)> {
+    /// Lower and upper limit of joint `j` in `bounds`, when there is one.
+    fn limits(self, bounds: &JointBounds, j: usize) -> Option<(f64, f64)> {
         match self {
-            Quantity::Position => arm.joint_limits.get(j).map(|l| (l.min, l.max)),
-            Quantity::Velocity => arm.max_velocity.get(j).map(|&v| (-v, v)),
-            Quantity::Acceleration => arm.max_acceleration.get(j).map(|&a| (-a, a)),
-            Quantity::Jerk => arm.max_jerk.as_ref().and_then(|m| m.get(j)).map(|&a| (-a, a)),
+            Quantity::Position => bounds.position.get(j).map(|l| (l.min, l.max)),
+            Quantity::Velocity => bounds.velocity.get(j).map(|&v| (-v, v)),
+            Quantity::Acceleration => bounds.acceleration.get(j).map(|&a| (-a, a)),
+            Quantity::Jerk => bounds.jerk.as_ref().and_then(|m| m.get(j)).map(|&a| (-a, a)),
         }
     }
 }
 
-/// The arm whose limits the joints figure draws for a trajectory of `dof` joints: `arm` (the
-/// paper's Table 1 arm when `None`) when it has `dof` joints, else an arm without limits (every
-/// limit infinite, so none is drawn).
-pub fn limits_arm(arm: Option<&ArmSpec>, dof: usize) -> ArmSpec {
-    let arm = arm.cloned().unwrap_or_else(ArmSpec::paper);
-    if arm.dof() == dof {
-        return arm;
+/// The bounds the joints figure draws for a trajectory of `dof` joints: those of `arm` (the
+/// paper's Table 1 arm when `None`) when it has `dof` joints, else none (every bound infinite,
+/// so none is drawn).
+pub fn figure_bounds(arm: Option<&ArmSpec>, dof: usize) -> JointBounds {
+    let bounds = JointBounds::of_arm(arm.unwrap_or(&ArmSpec::paper()));
+    if bounds.dof() == dof {
+        return bounds;
     }
-    ArmSpec {
-        joint_limits: vec![JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof],
-        max_velocity: vec![f64::INFINITY; dof],
-        max_acceleration: vec![f64::INFINITY; dof],
-        max_jerk: arm.max_jerk.as_ref().map(|_| vec![f64::INFINITY; dof]),
-        ..arm
+    JointBounds {
+        position: vec![JointLimit { min: f64::NEG_INFINITY, max: f64::INFINITY }; dof],
+        velocity: vec![f64::INFINITY; dof],
+        acceleration: vec![f64::INFINITY; dof],
+        jerk: bounds.jerk.as_ref().map(|_| vec![f64::INFINITY; dof]),
+        ..bounds
     }
 }
 
-/// Draws `trajectory`'s joint profiles with `arm`'s limits, as SVG.
-pub fn joints_svg(trajectory: &Trajectory, arm: &ArmSpec) -> Result<String, PlotError> {
+/// Draws `trajectory`'s joint profiles with `bounds`, as SVG.
+pub fn joints_svg(trajectory: &Trajectory, bounds: &JointBounds) -> Result<String, PlotError> {
     if trajectory.points.is_empty() || trajectory.joint_names.is_empty() {
         return Err(PlotError::Empty("the trajectory has no samples"));
     }
@@ -102,12 +102,12 @@ pub fn joints_svg(trajectory: &Trajectory, arm: &ArmSpec) -> Result<String, Plot
         let body = root.titled(&title, style::bold(CAPTION))?;
         let (legend, plots) = body.split_vertically(LEGEND_H);
         let mut quantities = vec![Quantity::Position, Quantity::Velocity, Quantity::Acceleration];
-        if arm.max_jerk.is_some() {
+        if bounds.jerk.is_some() {
             quantities.push(Quantity::Jerk);
         }
         let mut shared = true;
         for (panel, q) in plots.split_evenly((quantities.len(), 1)).iter().zip(quantities) {
-            shared &= draw_panel(panel, q, trajectory, arm)?;
+            shared &= draw_panel(panel, q, trajectory, bounds)?;
         }
         let mut entries: Vec<(Swatch, String)> = trajectory
             .joint_names
@@ -129,7 +129,7 @@ fn draw_panel<DB: DrawingBackend>(
     panel: &DrawingArea<DB, Shift>,
     q: Quantity,
     trajectory: &Trajectory,
-    arm: &ArmSpec,
+    bounds: &JointBounds,
 ) -> Result<bool, PlotError>
 where
     DB::ErrorType: 'static,
@@ -139,7 +139,7 @@ where
     let all = &trajectory.points;
     let samples: Vec<usize> = kept.into_iter().filter(|&i| i < all.len()).collect();
     let limits: Vec<Option<(f64, f64)>> =
-        (0..n).map(|j| q.limits(arm, j).filter(|(lo, hi)| lo.is_finite() && hi.is_finite())).collect();
+        (0..n).map(|j| q.limits(bounds, j).filter(|(lo, hi)| lo.is_finite() && hi.is_finite())).collect();
     let values = samples.iter().flat_map(|&i| (0..n).map(move |j| q.value(all, i, j))).filter(|v| v.is_finite());
     let bounds = limits.iter().flatten().flat_map(|&(lo, hi)| [lo, hi]);
     let (y0, y1) = style::padded_range(values.chain(bounds), 0.06).unwrap_or((-1.0, 1.0));

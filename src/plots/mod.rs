@@ -12,7 +12,7 @@ mod style;
 
 pub use convergence::{ConvergenceCurve, bench_curves, bench_title, convergence_svg, plan_convergence_svg, plan_curve};
 pub use files::{write_bench_plots, write_plan_plots};
-pub use joints::{joints_svg, limits_arm};
+pub use joints::{figure_bounds, joints_svg};
 pub use path::path_svg;
 
 /// Why a figure could not be drawn.

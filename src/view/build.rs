@@ -64,14 +64,14 @@ fn frame_at(g: &PlanGeometry, sample: usize, time: Real, q: &[Real]) -> SceneFra
         sample,
         time,
         joints: q.to_vec(),
-        links: g.robot.link_frames(q).iter().map(frame7).collect(),
+        links: g.links.link_frames(q).iter().map(frame7).collect(),
         tool: g.model.tool_point(q, &mut scratch).to_array(),
     }
 }
 
 /// A mark for `contact` at `q`, located on the robot's shapes.
 fn mark(g: &PlanGeometry, valid: &Validated, q: &[Real], contact: &Contact, clearance: Real) -> Option<ClearanceMark> {
-    let at = locate(&g.robot, &g.model, valid, q, contact)?;
+    let at = locate(&g.links, &g.model, valid, q, contact)?;
     Some(ClearanceMark {
         distance: contact.distance(),
         clearance,
@@ -216,7 +216,7 @@ fn plan_scene(job: &JobView, spec: &PlanSpec) -> Scene {
         (Some(g), Some(t)) => Some(series(
             t,
             &picked,
-            &g.arm,
+            g.robot.bounds(),
             (request.velocity_scaling, request.acceleration_scaling),
             result.and_then(|r| r.jerk_limit.as_deref()),
         )),
@@ -227,7 +227,7 @@ fn plan_scene(job: &JobView, spec: &PlanSpec) -> Scene {
         status: job.status,
         mode: valid.mode,
         obstacles: obstacles(valid),
-        robot: g.map(|g| scene_robot(&g.robot)),
+        robot: g.map(|g| scene_robot(&g.links)),
         frames,
         trajectory_samples: samples,
         tool_path,

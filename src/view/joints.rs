@@ -2,7 +2,7 @@
 //! over every sample.
 
 use super::{JointPeaks, JointSeries};
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::math::Real;
 use crate::motion::Trajectory;
 
@@ -17,12 +17,12 @@ fn jerk(t: &Trajectory, i: usize, j: usize) -> Real {
     }
 }
 
-/// The series of `trajectory` at sample indices `frames`, with `arm`'s limits scaled by
+/// The series of `trajectory` at sample indices `frames`, with the robot's bounds scaled by
 /// `velocity_scaling` and `acceleration_scaling`, and `jerk_limit` when it is jerk-limited.
 pub fn series(
     trajectory: &Trajectory,
     frames: &[usize],
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     scaling: (Real, Real),
     jerk_limit: Option<&[Real]>,
 ) -> JointSeries {
@@ -41,9 +41,9 @@ pub fn series(
         velocity: at(&|i| p.get(i).map(|s| s.velocities.to_vec()).unwrap_or_default()),
         acceleration: at(&|i| p.get(i).map(|s| s.accelerations.to_vec()).unwrap_or_default()),
         jerk: at(&|i| (0..dof).map(|j| jerk(trajectory, i, j)).collect()),
-        position_limits: arm.joint_limits.iter().take(dof).copied().collect(),
-        max_velocity: arm.max_velocity.iter().take(dof).map(|v| v * scaling.0).collect(),
-        max_acceleration: arm.max_acceleration.iter().take(dof).map(|a| a * scaling.1).collect(),
+        position_limits: bounds.position.iter().take(dof).copied().collect(),
+        max_velocity: bounds.velocity.iter().take(dof).map(|v| v * scaling.0).collect(),
+        max_acceleration: bounds.acceleration.iter().take(dof).map(|a| a * scaling.1).collect(),
         max_jerk: jerk_limit.map(<[Real]>::to_vec),
         peaks: JointPeaks {
             velocity: peak(&|i, j| at_sample(i, &|s| s.velocities.get(j).copied())),

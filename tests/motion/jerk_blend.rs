@@ -11,6 +11,7 @@
 
 use eyrie::collision::model::CollisionModel;
 use eyrie::kinematics::ArmSpec;
+use eyrie::kinematics::JointBounds;
 use eyrie::motion::Trajectory;
 use eyrie::motion::delivery::deliver::deliver;
 use eyrie::motion::timing::{TimingMethod, time_path_jerk};
@@ -131,7 +132,7 @@ fn a_jerk_limited_joint_path_passes_its_corners_without_stopping() {
             vec![1.2 * s, -1.0 + 0.3 * s * s, 1.2 - 0.2 * s, -0.6 + 0.2 * s * s, 1.1 - 0.1 * s, 0.4 * s]
         })
         .collect();
-    let delivered = deliver(&arm, &model, &joints, 1.0, 1.0, DT).expect("delivered");
+    let delivered = deliver(&JointBounds::of_arm(&arm), &model, &joints, 1.0, 1.0, DT).expect("delivered");
     assert_eq!(delivered.timing, TimingMethod::JerkBlended);
     let traj = &delivered.trajectory;
     let stops =
@@ -154,7 +155,7 @@ fn sharp_corners_stop_only_where_that_is_faster() {
         vec![0.9, -1.1, 1.3, -0.7, 0.8, 0.5],
         vec![1.2, -0.9, 1.1, -0.5, 1.0, 0.2],
     ];
-    let delivered = deliver(&arm, &model, &joints, 1.0, 1.0, DT).expect("delivered");
+    let delivered = deliver(&JointBounds::of_arm(&arm), &model, &joints, 1.0, 1.0, DT).expect("delivered");
     let traj = &delivered.trajectory;
     let before = stopping_duration(&arm, &joints, &jerk);
     eprintln!(
@@ -177,7 +178,7 @@ fn a_straight_joint_move_keeps_its_exact_s_curve() {
     arm.max_jerk = Some(jerk.clone());
     let model = CollisionModel::new(&arm, &[], 0.0);
     let joints = vec![vec![0.0, -1.0, 1.2, -0.6, 1.1, 0.0], vec![1.2, -0.9, 1.1, -0.5, 1.0, 0.2]];
-    let delivered = deliver(&arm, &model, &joints, 1.0, 1.0, DT).expect("delivered");
+    let delivered = deliver(&JointBounds::of_arm(&arm), &model, &joints, 1.0, 1.0, DT).expect("delivered");
     assert_eq!(delivered.timing, TimingMethod::JerkLimited);
     assert_eq!(delivered.trajectory.duration, stopping_duration(&arm, &joints, &jerk));
 }

@@ -17,6 +17,7 @@ use dh_support::fk;
 use eyrie::collision::model::CollisionModel;
 use eyrie::error_code::ErrorCode;
 use eyrie::kinematics::ArmSpec;
+use eyrie::kinematics::JointBounds;
 use eyrie::motion::delivery::deliver::deliver;
 use eyrie::motion::delivery::sequence::{ComposeError, Part, SequenceLimits, compose};
 use eyrie::optimize::RunControl;
@@ -321,14 +322,16 @@ fn the_composer_stops_once_the_deadline_has_passed() {
     let mut arm = ArmSpec::paper();
     arm.max_jerk = None;
     let model = CollisionModel::new(&arm, &[], 0.0);
-    let first = deliver(&arm, &model, &[HOME.to_vec(), PICK.to_vec()], 0.5, 0.5, 0.004).expect("first");
-    let second = deliver(&arm, &model, &[PICK.to_vec(), PLACE.to_vec()], 0.5, 0.5, 0.004).expect("second");
+    let first =
+        deliver(&JointBounds::of_arm(&arm), &model, &[HOME.to_vec(), PICK.to_vec()], 0.5, 0.5, 0.004).expect("first");
+    let second =
+        deliver(&JointBounds::of_arm(&arm), &model, &[PICK.to_vec(), PLACE.to_vec()], 0.5, 0.5, 0.004).expect("second");
     let parts = [
         Part { trajectory: &first.trajectory, blend_radius: RADIUS },
         Part { trajectory: &second.trajectory, blend_radius: 0.0 },
     ];
     let limits = SequenceLimits { velocity_scaling: 1.0, acceleration_scaling: 1.0, dt: 0.004, jerk: None };
-    assert!(compose(&arm, &model, &parts, &limits, None).is_ok(), "composes without a deadline");
+    assert!(compose(&JointBounds::of_arm(&arm), &model, &parts, &limits, None).is_ok(), "composes without a deadline");
     let past = Instant::now();
-    assert_eq!(compose(&arm, &model, &parts, &limits, Some(past)), Err(ComposeError::Deadline));
+    assert_eq!(compose(&JointBounds::of_arm(&arm), &model, &parts, &limits, Some(past)), Err(ComposeError::Deadline));
 }

@@ -27,7 +27,7 @@ fn problem(k: usize) -> (CollisionModel, Vec<Primitive>, Vec<f64>) {
         ..PlanRequest::default()
     };
     let valid = validate(&req).expect("a valid problem");
-    let robot = valid.robot.as_ref().expect("a URDF arm").model().clone();
+    let robot = valid.robot.urdf_model().expect("a URDF arm").clone();
     let model = CollisionModel::from_robot(&robot, &valid.obstacles, 0.0, true).with_solids(valid.solids.clone());
     (model, scene(&scene_file), start)
 }

@@ -16,7 +16,8 @@ use crate::api::errors::api_error::ApiError;
 use crate::api::http::json::ApiJson;
 use crate::collision::model::{CollisionModel, Contact};
 use crate::geometry::Obstacle;
-use crate::kinematics::{ArmInput, ArmSpec, PlanRobot};
+use crate::kinematics::resolved::RobotForm;
+use crate::kinematics::{ArmInput, Robot};
 use crate::limits::MAX_COORDINATE_MM;
 use crate::math::Real;
 use crate::pipeline::PlanError;
@@ -128,8 +129,7 @@ pub struct Prepared {
 /// Validates `request` and builds what the check needs (a URDF arm's model included): every
 /// refusal happens here, before any configuration is checked.
 pub fn prepare(request: CollisionRequest) -> Result<Prepared, PlanError> {
-    let (arm, robot): (ArmSpec, Option<PlanRobot>) =
-        crate::kinematics::robot::plan_robot::planning_robot(request.arm.as_ref())?;
+    let robot = Robot::resolve(request.arm.as_ref())?;
     let n = request.configurations.len();
     if !(1..=MAX_CONFIGURATIONS).contains(&n) {
         return Err(PlanError::invalid(
@@ -138,18 +138,18 @@ pub fn prepare(request: CollisionRequest) -> Result<Prepared, PlanError> {
         ));
     }
     for (i, q) in request.configurations.iter().enumerate() {
-        arm.validate_joints(&format!("configurations[{i}]"), q)?;
+        robot.validate_joints(&format!("configurations[{i}]"), q)?;
     }
     if !request.clearance.is_finite() || !(0.0..=MAX_COORDINATE_MM).contains(&request.clearance) {
         return Err(PlanError::invalid("clearance", format!("must be between 0 and {MAX_COORDINATE_MM} mm")));
     }
     let mut world =
-        resolve_for(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref(), robot.as_ref())?;
-    let (arm, robot) = crate::pipeline::scene_arm::apply_scene(arm, robot, &world.robot, &mut world.ignored)?;
-    let model = match &robot {
-        Some(r) => CollisionModel::from_robot(r.model(), &world.spheres, request.clearance, true),
+        resolve_for(request.obstacles.as_deref().unwrap_or_default(), request.planning_scene.as_ref(), Some(&robot))?;
+    let robot = crate::pipeline::scene_arm::apply_scene(robot, &world.robot, &mut world.ignored)?;
+    let model = match robot.form() {
+        RobotForm::Urdf(m) => CollisionModel::from_robot(m, &world.spheres, request.clearance, true),
         // As arm-mode planning checks a D-H arm: its tool geometry and self pairs too.
-        None => CollisionModel::for_arm(&arm, &world.spheres, request.clearance, true),
+        RobotForm::Dh(arm) => CollisionModel::for_arm(arm, &world.spheres, request.clearance, true),
     }
     .with_solids(world.solids.clone());
     Ok(Prepared { world, model, configurations: request.configurations })

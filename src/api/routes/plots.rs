@@ -67,9 +67,9 @@ fn plan_figure(result: &PlanResult, arm: Option<&ArmSpec>, figure: Figure) -> Re
                 let why = if why.is_empty() { String::new() } else { format!(": {}", why.join("; ")) };
                 return Err(missing(format!("this plan has no trajectory, so no joints figure{why}"), "NO_TRAJECTORY"));
             };
-            let mut arm = plots::limits_arm(arm, trajectory.joint_names.len());
-            arm.max_jerk.clone_from(&result.jerk_limit);
-            plots::joints_svg(trajectory, &arm)
+            let mut bounds = plots::figure_bounds(arm, trajectory.joint_names.len());
+            bounds.jerk.clone_from(&result.jerk_limit);
+            plots::joints_svg(trajectory, &bounds)
         }
     };
     drawn.map_err(|e| ApiError::internal(&format!("plot: {e}")))

@@ -180,7 +180,7 @@ pub fn unknown(name: &str) -> KinematicsError {
 }
 
 /// The D-H arm: the paper's when absent, a built-in by name, or the given D-H arm (validated).
-/// A URDF robot is refused here (callers that take URDF arms use [`super::plan_robot::planning_robot`]).
+/// A URDF robot is refused here (callers that take URDF arms use [`crate::kinematics::Robot::resolve`]).
 pub fn planning_arm(arm: Option<&ArmInput>) -> Result<ArmSpec, KinematicsError> {
     match arm {
         None => Ok(ArmSpec::paper()),

@@ -26,7 +26,7 @@
 use super::verify::{verify_trajectory, verify_trajectory_on_lines};
 use super::verify_clock::verify_clock;
 use crate::collision::model::CollisionModel;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::limits::MAX_TRAJECTORY_POINTS;
 use crate::math::Real;
 use crate::motion::Trajectory;
@@ -79,23 +79,23 @@ struct Settings {
 
 /// Samples `timed`, verifies the samples and computes the tool path.
 fn finish(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     timed: &TimedPath,
     (start, goal): (&[Real], &[Real]),
     settings: &Settings,
 ) -> Result<Delivered, String> {
-    let (mut trajectory, dt, lines) = timed.sampled_on_lines(arm.joint_names(), settings.dt, MAX_TRAJECTORY_POINTS);
+    let (mut trajectory, dt, lines) = timed.sampled_on_lines(bounds.names.clone(), settings.dt, MAX_TRAJECTORY_POINTS);
     let (vs, acc) = (settings.velocity_scaling, settings.acceleration_scaling);
     let verified = match settings.certified {
         Some(clearance) => {
-            verify_trajectory_on_lines(&trajectory, arm, (vs, acc), model, (start, goal), (&lines, clearance))
+            verify_trajectory_on_lines(&trajectory, bounds, (vs, acc), model, (start, goal), (&lines, clearance))
         }
-        None => verify_trajectory(&trajectory, arm, vs, acc, model, start, goal),
+        None => verify_trajectory(&trajectory, bounds, vs, acc, model, start, goal),
     };
     let min = verified.map_err(|e| format!("trajectory verification failed: {e}"))?;
     let jerk: Option<Vec<Real>> =
-        arm.max_jerk.as_ref().map(|j| j.iter().map(|x| x * settings.acceleration_scaling).collect());
+        bounds.jerk.as_ref().map(|j| j.iter().map(|x| x * settings.acceleration_scaling).collect());
     verify_clock(&trajectory, dt, jerk.as_deref()).map_err(|e| format!("trajectory verification failed: {e}"))?;
     trajectory.min_clearance = min.is_finite().then_some(min);
     let mut pts = Vec::new();
@@ -107,27 +107,27 @@ fn finish(
 /// verifies the samples (blended first, exact polyline as the fallback; see the module doc);
 /// the reason with numbers when the fallback fails too.
 pub fn deliver(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     joints: &[Vec<Real>],
     velocity_scaling: Real,
     acceleration_scaling: Real,
     dt: Real,
 ) -> Result<Delivered, String> {
-    deliver_with(arm, model, joints, (velocity_scaling, acceleration_scaling, dt), &BLEND_DEVIATIONS)
+    deliver_with(bounds, model, joints, (velocity_scaling, acceleration_scaling, dt), &BLEND_DEVIATIONS)
 }
 
 /// As [`deliver`], with the blend sizes (rad) tried given; `(velocity_scaling,
 /// acceleration_scaling, dt)` as there. An empty list times the exact polyline only (under a
 /// jerk limit, any non-empty list tries the spline through the waypoints first).
 pub fn deliver_with(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     joints: &[Vec<Real>],
     scaling: (Real, Real, Real),
     deviations: &[Real],
 ) -> Result<Delivered, String> {
-    deliver_inner(arm, model, joints, scaling, deviations, None)
+    deliver_inner(bounds, model, joints, scaling, deviations, None)
 }
 
 /// [`deliver`] for a path certified free edge by edge, whose smallest certified clearance is
@@ -136,17 +136,17 @@ pub fn deliver_with(
 /// again ([`verify_trajectory_on_lines`]). `(velocity_scaling, acceleration_scaling, dt)` as
 /// there.
 pub fn deliver_certified(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     joints: &[Vec<Real>],
     path_clearance: Real,
     scaling: (Real, Real, Real),
 ) -> Result<Delivered, String> {
-    deliver_inner(arm, model, joints, scaling, &BLEND_DEVIATIONS, Some(path_clearance))
+    deliver_inner(bounds, model, joints, scaling, &BLEND_DEVIATIONS, Some(path_clearance))
 }
 
 fn deliver_inner(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     joints: &[Vec<Real>],
     (velocity_scaling, acceleration_scaling, dt): (Real, Real, Real),
@@ -158,8 +158,8 @@ fn deliver_inner(
         _ => return Err("the joint path is empty".into()),
     };
     let settings = Settings { velocity_scaling, acceleration_scaling, dt, certified };
-    let (v, a) = (&arm.max_velocity, &arm.max_acceleration);
-    if let Some(j) = &arm.max_jerk {
+    let (v, a) = (&bounds.velocity, &bounds.acceleration);
+    if let Some(j) = &bounds.jerk {
         let stopping =
             time_path_jerk(joints, v, a, j, velocity_scaling, acceleration_scaling, dt, MAX_TRAJECTORY_POINTS)
                 .map_err(|e| e.to_string())?;
@@ -172,11 +172,11 @@ fn deliver_inner(
                 MAX_TRAJECTORY_POINTS,
             )
             && timed.duration() < stopping.duration()
-            && let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings)
+            && let Ok(delivered) = finish(bounds, model, &timed, (start, goal), &settings)
         {
             return Ok(delivered);
         }
-        return finish(arm, model, &stopping, (start, goal), &settings);
+        return finish(bounds, model, &stopping, (start, goal), &settings);
     }
     // The polyline timing and each deviation's blends are built once: the blends are checked
     // for collision and then timed, the polyline is the fallback and every blend's yardstick.
@@ -193,11 +193,11 @@ fn deliver_inner(
         let Some(timed) = faster else {
             break; // no corner to blend, or blending is no faster: the fallback below
         };
-        if let Ok(delivered) = finish(arm, model, &timed, (start, goal), &settings) {
+        if let Ok(delivered) = finish(bounds, model, &timed, (start, goal), &settings) {
             return Ok(delivered);
         }
     }
-    finish(arm, model, &polyline, (start, goal), &settings)
+    finish(bounds, model, &polyline, (start, goal), &settings)
 }
 
 #[cfg(test)]
@@ -205,6 +205,7 @@ mod tests {
     use super::*;
     use crate::collision::certificate::{MotionBound, certify_path};
     use crate::geometry::Sphere;
+    use crate::kinematics::JointBounds;
     use crate::motion::delivery::verify::tests::thin_arm_corner;
     use crate::motion::delivery::verify::verify_trajectory;
 
@@ -224,9 +225,10 @@ mod tests {
             if an_arc_collides(&model, &blended) {
                 skipped += 1;
             }
-            let delivered = deliver_certified(&arm, &model, &path, clearance, (1.0, 1.0, 0.01)).expect("delivered");
+            let delivered = deliver_certified(&JointBounds::of_arm(&arm), &model, &path, clearance, (1.0, 1.0, 0.01))
+                .expect("delivered");
             let (start, goal) = (path[0].as_slice(), path[2].as_slice());
-            verify_trajectory(&delivered.trajectory, &arm, 1.0, 1.0, &model, start, goal)
+            verify_trajectory(&delivered.trajectory, &JointBounds::of_arm(&arm), 1.0, 1.0, &model, start, goal)
                 .unwrap_or_else(|e| panic!("radius {}: {e}", sphere.radius));
         }
         assert!(skipped > 0, "no sphere touched the arc but not the polyline: the test checks nothing");

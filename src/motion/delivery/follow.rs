@@ -9,9 +9,9 @@ use super::deliver::{Delivered, deliver};
 use crate::collision::certificate::{MotionBound, certify_path};
 use crate::collision::model::CollisionModel;
 use crate::geometry::Sphere;
-use crate::kinematics::{ArmSpec, ReachModel};
+use crate::kinematics::{ArmSpec, ReachModel, Robot};
 use crate::math::{Iso3, Real, Vec3};
-use crate::motion::endpoint::{DEFAULT_QUATERNION, Kinematics, orientation_of, quaternion};
+use crate::motion::endpoint::{DEFAULT_QUATERNION, orientation_of, quaternion};
 use crate::vocabulary::{Endpoint, Warning};
 
 /// Largest spacing (mm) of the IK points along the tool path.
@@ -57,13 +57,13 @@ pub fn follow_point_path(
     settings: &FollowSettings,
 ) -> Result<FollowedMotion, Warning> {
     let model = CollisionModel::new(arm, obstacles, settings.clearance);
-    follow_point_path_among((arm, arm.into()), points, start, goal, &model, settings)
+    follow_point_path_among(&Robot::dh(arm.clone()), points, start, goal, &model, settings)
 }
 
 /// As [`follow_point_path`], with the collision model given (spheres and any other solids)
-/// and the kinematics `kin` (a D-H arm or a URDF chain) timed within `arm`'s limits.
+/// and the robot `kin` (a D-H arm or a URDF chain), timed within its bounds.
 pub fn follow_point_path_among(
-    (arm, kin): (&ArmSpec, Kinematics<'_>),
+    kin: &Robot,
     points: &[[Real; 3]],
     start: &Endpoint,
     goal: &Endpoint,
@@ -74,7 +74,7 @@ pub fn follow_point_path_among(
         return Err(warning("NO_TRAJECTORY", "the path is empty".into(), json!(null)));
     };
     // The reach model is the D-H arm's; a URDF arm's reach shows in its IK.
-    if let Kinematics::Dh(dh) = kin {
+    if let Some(dh) = kin.dh_arm() {
         let reach = ReachModel::new(dh);
         for (code, p) in [("START_UNREACHABLE", first), ("GOAL_UNREACHABLE", last)] {
             let verdict = reach.check(p);
@@ -157,8 +157,9 @@ pub fn follow_point_path_among(
     }
     let simplified = simplify(&joints, SIMPLIFY_TOLERANCE);
     let joints = if certify_path(model, &bound, &simplified).is_ok() { simplified } else { joints };
-    let delivered = deliver(arm, model, &joints, settings.velocity_scaling, settings.acceleration_scaling, settings.dt)
-        .map_err(|m| warning("TRAJECTORY_REJECTED", m, json!(null)))?;
+    let delivered =
+        deliver(kin.bounds(), model, &joints, settings.velocity_scaling, settings.acceleration_scaling, settings.dt)
+            .map_err(|m| warning("TRAJECTORY_REJECTED", m, json!(null)))?;
     Ok(FollowedMotion { joints, delivered })
 }
 

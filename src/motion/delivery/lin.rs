@@ -11,9 +11,8 @@ use serde::Serialize;
 use super::deliver::{Delivered, deliver_with};
 use crate::collision::certificate::{MotionBound, certify_path};
 use crate::collision::model::CollisionModel;
-use crate::kinematics::{ArmSpec, JointLimit, UnreachableCode};
+use crate::kinematics::{JointLimit, Robot, UnreachableCode};
 use crate::math::{Iso3, Real, Vec3};
-use crate::motion::arm_kinematics::Kinematics;
 
 /// Largest distance (mm) of any sample's tool point from the line.
 pub const TOLERANCE_MM: Real = 0.1;
@@ -119,11 +118,7 @@ fn unwrap_near(limits: &[JointLimit], q: &[Real], seed: &[Real]) -> Vec<Real> {
 
 /// Follows `line` from joints `start` (rad, at the line's start pose) to its end: the line
 /// parameters of the samples and the joints there, or why not.
-pub fn follow_line(
-    kin: Kinematics<'_>,
-    line: &Line,
-    start: &[Real],
-) -> Result<(Vec<Real>, Vec<Vec<Real>>), LinFailure> {
+pub fn follow_line(kin: &Robot, line: &Line, start: &[Real]) -> Result<(Vec<Real>, Vec<Vec<Real>>), LinFailure> {
     let branch =
         kin.solve(&line.start, Some(start)).ok().and_then(|r| r.best().and_then(|s| s.branch)).map(|b| b.index);
     let (tol_mm, tol_rad) = (TOLERANCE_MM * SUBDIVISION_SHARE, TOLERANCE_RAD * SUBDIVISION_SHARE);
@@ -166,13 +161,7 @@ pub fn follow_line(
 }
 
 /// The IK solution at `line.at(t)` nearest `seed`, on closed-form `branch` when there is one.
-fn solve_pose(
-    kin: Kinematics<'_>,
-    line: &Line,
-    t: Real,
-    seed: &[Real],
-    branch: Option<u8>,
-) -> Result<Vec<Real>, LinFailure> {
+fn solve_pose(kin: &Robot, line: &Line, t: Real, seed: &[Real], branch: Option<u8>) -> Result<Vec<Real>, LinFailure> {
     let pose = line.at(t);
     let pct = 100.0 * t;
     let result = kin
@@ -228,14 +217,14 @@ pub struct LinSettings {
 }
 
 /// Largest tool speed (mm/s) between neighbouring samples, by finite differences.
-fn peak_tool_speed(kin: Kinematics<'_>, delivered: &Delivered) -> Real {
+fn peak_tool_speed(kin: &Robot, delivered: &Delivered) -> Real {
     let p: Vec<Vec3> =
         delivered.trajectory.points.iter().map(|s| kin.tool_pose(s.positions).translation.vector).collect();
     p.windows(2).map(|w| (w[1] - w[0]).norm() / delivered.dt).fold(0.0, Real::max)
 }
 
 /// The line parameter (0-1) of the first sample off the line, with its deviation, if any.
-fn off_line(kin: Kinematics<'_>, line: &Line, delivered: &Delivered) -> Option<(Real, Real)> {
+fn off_line(kin: &Robot, line: &Line, delivered: &Delivered) -> Option<(Real, Real)> {
     let n = delivered.trajectory.points.len().max(2) - 1;
     delivered.trajectory.points.iter().enumerate().find_map(|(k, s)| {
         let (dp, dr) = line.deviation(&kin.tool_pose(s.positions));
@@ -243,11 +232,10 @@ fn off_line(kin: Kinematics<'_>, line: &Line, delivered: &Delivered) -> Option<(
     })
 }
 
-/// Plans the LIN motion along `line` from joints `start` (rad) with `kin`, timed within the
-/// limits of `arm` (for a URDF arm its limits-only `ArmSpec`): the verified trajectory, or why not.
+/// Plans the LIN motion along `line` from joints `start` (rad) with `kin`, timed within its
+/// bounds: the verified trajectory, or why not.
 pub fn plan_lin(
-    arm: &ArmSpec,
-    kin: Kinematics<'_>,
+    kin: &Robot,
     model: &CollisionModel,
     line: &Line,
     start: &[Real],
@@ -266,9 +254,9 @@ pub fn plan_lin(
     let timing_failure = |m: String| line.failure(LinReason::Singularity, 0.0, m);
     for _ in 0..SPEED_RETRIES {
         let scaling = (vs, settings.acceleration_scaling, settings.dt);
-        let delivered = match deliver_with(arm, model, &joints, scaling, &[LIN_BLEND]) {
+        let delivered = match deliver_with(kin.bounds(), model, &joints, scaling, &[LIN_BLEND]) {
             Ok(d) if off_line(kin, line, &d).is_none() => d,
-            _ => deliver_with(arm, model, &joints, scaling, &[]).map_err(timing_failure)?,
+            _ => deliver_with(kin.bounds(), model, &joints, scaling, &[]).map_err(timing_failure)?,
         };
         if let Some((t, dp)) = off_line(kin, line, &delivered) {
             return Err(line.failure(
@@ -289,6 +277,7 @@ pub fn plan_lin(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::ArmSpec;
 
     #[test]
     fn line_deviation_is_zero_on_the_line_and_grows_off_it() {

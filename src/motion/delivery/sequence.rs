@@ -24,7 +24,7 @@ use super::verify::{LIMIT_TOLERANCE, VerifyError, verify_trajectory};
 use super::verify_clock::{ClockError, verify_clock};
 use crate::collision::certificate::{EdgeCheck, MotionBound, Scratch, certify_edge};
 use crate::collision::model::CollisionModel;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::math::Real;
 use crate::motion::Trajectory;
 use crate::motion::trajectory::Samples;
@@ -147,7 +147,7 @@ fn within(value: Real, limit: Real) -> bool {
 /// certified collision-free from the sample before it to the one after it; the closest and
 /// farthest tool distances (mm) when it does.
 fn window_ok(
-    (arm, model): (&ArmSpec, &CollisionModel),
+    (bounds, model): (&JointBounds, &CollisionModel),
     limits: &SequenceLimits<'_>,
     points: &Samples,
     tool: &[[Real; 3]],
@@ -163,11 +163,11 @@ fn window_ok(
         if d > radius || speed <= MOVING {
             return None;
         }
-        for j in 0..arm.dof() {
-            let lim = arm.joint_limits[j];
+        for j in 0..bounds.dof() {
+            let lim = bounds.position[j];
             let q = p.positions[j];
-            let v = arm.max_velocity[j] * limits.velocity_scaling;
-            let a = arm.max_acceleration[j] * limits.acceleration_scaling;
+            let v = bounds.velocity[j] * limits.velocity_scaling;
+            let a = bounds.acceleration[j] * limits.acceleration_scaling;
             if q < lim.min || q > lim.max || !within(p.velocities[j], v) || !within(p.accelerations[j], a) {
                 return None;
             }
@@ -203,7 +203,7 @@ fn shrink(m: usize) -> usize {
 /// `limits.dt`) into one verified trajectory; see the module doc. Stops with
 /// [`ComposeError::Deadline`] once `deadline` has passed.
 pub fn compose(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     parts: &[Part<'_>],
     limits: &SequenceLimits<'_>,
@@ -247,7 +247,7 @@ pub fn compose(
             }
             let window = (starts[i + 1], ends[i]);
             let goal = (&goals[i], parts[i].blend_radius);
-            match window_ok((arm, model), limits, &trajectory.points, &tool_path, window, goal) {
+            match window_ok((bounds, model), limits, &trajectory.points, &tool_path, window, goal) {
                 Some(d) => blend_distances[i] = Some(d),
                 None => {
                     overlaps[i] = shrink(overlaps[i]);
@@ -262,7 +262,7 @@ pub fn compose(
             return Err(failed("a part has no samples".into()));
         };
         let (start, goal) = (start.positions, goal.positions);
-        let failed_at = match verify_trajectory(&trajectory, arm, vs, acc, model, start, goal) {
+        let failed_at = match verify_trajectory(&trajectory, bounds, vs, acc, model, start, goal) {
             Ok(min) => match verify_clock(&trajectory, limits.dt, limits.jerk) {
                 Ok(()) => {
                     trajectory.min_clearance = min.is_finite().then_some(min);

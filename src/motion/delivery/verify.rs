@@ -7,7 +7,7 @@
 use crate::collision::certificate::{EdgeCheck, MotionBound};
 use crate::collision::model::CollisionModel;
 use crate::collision::polyline::certify_polyline;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::math::Real;
 use crate::motion::Trajectory;
 
@@ -62,14 +62,14 @@ fn within(value: Real, lo: Real, hi: Real) -> bool {
 /// Returns the smallest clearance at the samples the certificate measured (mm).
 pub fn verify_trajectory(
     trajectory: &Trajectory,
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     velocity_scaling: Real,
     acceleration_scaling: Real,
     model: &CollisionModel,
     start: &[Real],
     goal: &[Real],
 ) -> Result<Real, VerifyError> {
-    verify_limits(trajectory, arm, (velocity_scaling, acceleration_scaling), (start, goal))?;
+    verify_limits(trajectory, bounds, (velocity_scaling, acceleration_scaling), (start, goal))?;
     let bound = MotionBound::for_model(model);
     certify_polyline(model, &bound, trajectory.points.iter().map(|p| p.positions))
         .map_err(|(sample, check)| VerifyError::Collision { sample, check })
@@ -83,16 +83,16 @@ pub fn verify_trajectory(
 /// smallest of `path_clearance` and the clearances measured here (mm).
 pub fn verify_trajectory_on_lines(
     trajectory: &Trajectory,
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     scaling: (Real, Real),
     model: &CollisionModel,
     (start, goal): (&[Real], &[Real]),
     (lines, path_clearance): (&[Option<usize>], Real),
 ) -> Result<Real, VerifyError> {
-    verify_limits(trajectory, arm, scaling, (start, goal))?;
+    verify_limits(trajectory, bounds, scaling, (start, goal))?;
     let points: Vec<&[Real]> = trajectory.points.iter().map(|p| p.positions).collect();
     if lines.len() != points.len() {
-        return verify_trajectory(trajectory, arm, scaling.0, scaling.1, model, start, goal);
+        return verify_trajectory(trajectory, bounds, scaling.0, scaling.1, model, start, goal);
     }
     let on_one_line = |k: usize| lines[k].is_some() && lines[k] == lines[k + 1];
     let bound = MotionBound::for_model(model);
@@ -117,15 +117,15 @@ pub fn verify_trajectory_on_lines(
 /// The limits, endpoints and rest checks of [`verify_trajectory`], without the collision check.
 fn verify_limits(
     trajectory: &Trajectory,
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     (velocity_scaling, acceleration_scaling): (Real, Real),
     (start, goal): (&[Real], &[Real]),
 ) -> Result<(), VerifyError> {
     for (sample, p) in trajectory.points.iter().enumerate() {
-        for joint in 0..arm.dof() {
-            let lim = arm.joint_limits[joint];
-            let v = arm.max_velocity[joint] * velocity_scaling;
-            let a = arm.max_acceleration[joint] * acceleration_scaling;
+        for joint in 0..bounds.dof() {
+            let lim = bounds.position[joint];
+            let v = bounds.velocity[joint] * velocity_scaling;
+            let a = bounds.acceleration[joint] * acceleration_scaling;
             let checks = [
                 ("position", p.positions.get(joint), lim.min, lim.max, lim.max),
                 ("velocity", p.velocities.get(joint), -v, v, v),
@@ -158,6 +158,7 @@ pub(crate) mod tests {
     use super::*;
     use crate::collision::certificate::certify_path;
     use crate::geometry::Sphere;
+    use crate::kinematics::{ArmSpec, JointBounds};
     use crate::motion::timing::time_path_blended;
     use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -196,9 +197,15 @@ pub(crate) mod tests {
             let sphere = Sphere { center: [tool.x, tool.y, tool.z], radius: 5.0 * k as Real };
             let model = CollisionModel::new(&arm, &[sphere], 0.0);
             let Ok(clearance) = certify_path(&model, &MotionBound::for_model(&model), &path) else { break };
-            let full = verify_trajectory(&trajectory, &arm, 1.0, 1.0, &model, start, goal);
-            let on_lines =
-                verify_trajectory_on_lines(&trajectory, &arm, (1.0, 1.0), &model, (start, goal), (&lines, clearance));
+            let full = verify_trajectory(&trajectory, &JointBounds::of_arm(&arm), 1.0, 1.0, &model, start, goal);
+            let on_lines = verify_trajectory_on_lines(
+                &trajectory,
+                &JointBounds::of_arm(&arm),
+                (1.0, 1.0),
+                &model,
+                (start, goal),
+                (&lines, clearance),
+            );
             if full.is_ok() {
                 assert!(on_lines.is_ok(), "radius {}: {on_lines:?}", sphere.radius);
             } else {

@@ -12,7 +12,7 @@ use parry3d_f64::math::Vector;
 
 use crate::collision::certificate::MotionBound;
 use crate::collision::model::{Clearances, CollisionModel};
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::math::{PI, Real};
 use crate::optimize::Objective;
 
@@ -82,13 +82,19 @@ impl Score {
 impl<'a> ArmObjective<'a> {
     /// The search over `waypoints` joint vectors between `start` and `goal` (rad), each within
     /// `SEARCH_HALF_WIDTH` of the straight line and within the joint limits.
-    pub fn new(arm: &ArmSpec, model: &'a CollisionModel, start: &[Real], goal: &[Real], waypoints: usize) -> Self {
+    pub fn new(
+        bounds: &JointBounds,
+        model: &'a CollisionModel,
+        start: &[Real],
+        goal: &[Real],
+        waypoints: usize,
+    ) -> Self {
         let n = start.len();
         let mut lower = Vec::with_capacity(n * waypoints);
         let mut upper = Vec::with_capacity(n * waypoints);
         for w in 0..waypoints {
             let t = (w + 1) as Real / (waypoints + 1) as Real;
-            for (j, lim) in arm.joint_limits.iter().enumerate() {
+            for (j, lim) in bounds.position.iter().enumerate() {
                 let mid = start[j] + t * (goal[j] - start[j]);
                 lower.push((mid - SEARCH_HALF_WIDTH).max(lim.min));
                 upper.push((mid + SEARCH_HALF_WIDTH).min(lim.max));
@@ -122,13 +128,13 @@ impl<'a> ArmObjective<'a> {
     /// The search over the interior vertices of `path` (rad), each within `half_width` (rad)
     /// of its vertex per joint and within the joint limits, scored by joint-space length: the
     /// polish of a feasible path, whose first eagles are then perturbations of it.
-    pub fn around(arm: &ArmSpec, model: &'a CollisionModel, path: &[Vec<Real>], half_width: Real) -> Self {
+    pub fn around(bounds: &JointBounds, model: &'a CollisionModel, path: &[Vec<Real>], half_width: Real) -> Self {
         let (start, goal) = (&path[0], &path[path.len() - 1]);
-        let mut objective = Self::new(arm, model, start, goal, path.len() - 2);
+        let mut objective = Self::new(bounds, model, start, goal, path.len() - 2);
         objective.lower.clear();
         objective.upper.clear();
         for q in &path[1..path.len() - 1] {
-            for (x, lim) in q.iter().zip(&arm.joint_limits) {
+            for (x, lim) in q.iter().zip(&bounds.position) {
                 objective.lower.push((x - half_width).max(lim.min));
                 objective.upper.push((x + half_width).min(lim.max));
             }
@@ -376,6 +382,7 @@ impl Objective for ArmObjective<'_> {
 mod tests {
     use super::*;
     use crate::geometry::Sphere;
+    use crate::kinematics::{ArmSpec, JointBounds};
 
     #[test]
     fn free_straight_motion_scores_its_tool_length() {
@@ -386,7 +393,7 @@ mod tests {
         let start = vec![0.0; 6];
         let mut goal = start.clone();
         goal[0] = 0.5;
-        let obj = ArmObjective::new(&arm, &model, &start, &goal, 1);
+        let obj = ArmObjective::new(&JointBounds::of_arm(&arm), &model, &start, &goal, 1);
         let mid: Vec<Real> = start.iter().zip(&goal).map(|(a, b)| 0.5 * (a + b)).collect();
         let s = obj.score_path(&obj.path(&mid));
         assert_eq!(s.penetration, 0.0);
@@ -398,7 +405,7 @@ mod tests {
         let arm = ArmSpec::paper();
         let sphere = [Sphere { center: [0.0, -174.0, 530.0], radius: 50.0 }];
         let model = CollisionModel::new(&arm, &sphere, 0.0);
-        let obj = ArmObjective::new(&arm, &model, &[0.0; 6], &[0.1; 6], 1);
+        let obj = ArmObjective::new(&JointBounds::of_arm(&arm), &model, &[0.0; 6], &[0.1; 6], 1);
         assert!(obj.value(&[0.05; 6]) > COLLISION_OFFSET);
     }
 
@@ -408,7 +415,7 @@ mod tests {
         // A sphere far beyond the arm's reach: every motion has slack, none penetrates.
         let model = CollisionModel::new(&arm, &[Sphere { center: [5000.0, 0.0, 0.0], radius: 10.0 }], 0.0);
         let path = vec![vec![0.0; 6], vec![0.3, -0.2, 0.1, 0.4, 0.0, 0.2], vec![0.5, 0.1, -0.3, 0.2, 0.6, -0.1]];
-        let obj = ArmObjective::around(&arm, &model, &path, 0.25);
+        let obj = ArmObjective::around(&JointBounds::of_arm(&arm), &model, &path, 0.25);
         let x = path[1].clone();
         let mut grad = vec![0.0; 6];
         let f = obj.value_and_gradient(&x, &mut grad);
@@ -434,7 +441,7 @@ mod tests {
         let tool = CollisionModel::new(&arm, &[], 0.0).tool_point(&path[1], &mut Vec::new());
         let sphere = Sphere { center: [tool.x + 40.0, tool.y, tool.z], radius: 45.0 };
         let model = CollisionModel::new(&arm, &[sphere], 0.0);
-        let mut obj = ArmObjective::around(&arm, &model, &path, 0.25);
+        let mut obj = ArmObjective::around(&JointBounds::of_arm(&arm), &model, &path, 0.25);
         obj.margin = 10.0;
         let x = path[1].clone();
         let mut grad = vec![0.0; 6];

@@ -38,7 +38,7 @@ use super::shorten::{EdgeTest, ShortenStats, greedy_shortcut, joint_length, shor
 use crate::collision::certificate::{MotionBound, certify_path};
 use crate::collision::model::{CollisionModel, Contact};
 use crate::collision::precheck::path_blocked_at_a_sample;
-use crate::kinematics::ArmSpec;
+use crate::kinematics::JointBounds;
 use crate::limits::MAX_EVALUATIONS;
 use crate::math::Real;
 use crate::motion::error::MotionError;
@@ -146,7 +146,7 @@ pub fn check_endpoint(model: &CollisionModel, q: &[Real], endpoint: &'static str
 
 /// Plans a certified collision-free joint path from `start` to `goal` (rad).
 pub fn plan_arm(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     start: &[Real],
     goal: &[Real],
@@ -161,7 +161,7 @@ pub fn plan_arm(
     let direct_check =
         if path_blocked_at_a_sample(model, &bound, &direct) { None } else { certify_path(model, &bound, &direct).ok() };
     if let Some(min_clearance) = direct_check {
-        let probe = ArmObjective::new(arm, model, start, goal, 0);
+        let probe = ArmObjective::new(bounds, model, start, goal, 0);
         let length = joint_length(&direct);
         return Ok(ArmPlan {
             optimizer_score: probe.score_path(&direct),
@@ -181,7 +181,7 @@ pub fn plan_arm(
     let rrt_settings = RrtSettings { step: STEP_RAD, max_nodes: MAX_NODES, seed: settings.seed, deadline };
     let cancel = control.cancel_flag();
     let cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-    let problem = RrtProblem { model, bound: &bound, limits: &arm.joint_limits, start, goal };
+    let problem = RrtProblem { model, bound: &bound, limits: &bounds.position, start, goal };
     let (lazy, lazy_stats) = rrt_connect_lazy(&problem, &rrt_settings, &cancelled);
     let shorten_rng = || StdRng::seed_from_u64(settings.seed ^ SHORTEN_SALT);
     // Lazily: the pre-checked path is shortcut on the pre-check too, and only the edges that
@@ -238,7 +238,7 @@ pub fn plan_arm(
             (short, stats, None)
         }
     };
-    let polished = polish(arm, model, &bound, (&short, short_clearance), settings, control)?;
+    let polished = polish(bounds, model, &bound, (&short, short_clearance), settings, control)?;
     let mut last = ShortenStats::default();
     let (joints, measured) = if settings.refine {
         refine(model, &bound, polished.joints, polished.min_clearance, &mut last)
@@ -323,7 +323,7 @@ fn subdivide(path: &[Vec<Real>], interior: usize) -> Vec<Vec<Real>> {
 /// Polishes the certified `path` with the chosen optimiser (module doc, step 5); returns it
 /// unchanged when it is a single edge or the optimiser finds nothing certified and shorter.
 fn polish(
-    arm: &ArmSpec,
+    bounds: &JointBounds,
     model: &CollisionModel,
     bound: &MotionBound,
     (path, path_clearance): (&[Vec<Real>], Option<Real>),
@@ -363,7 +363,7 @@ fn polish(
         return Ok(unchanged("too many vertices", 0, Vec::new(), None));
     }
     let seeded = subdivide(path, interior);
-    let mut objective = ArmObjective::around(arm, model, &seeded, POLISH_HALF_WIDTH);
+    let mut objective = ArmObjective::around(bounds, model, &seeded, POLISH_HALF_WIDTH);
     objective.margin = POLISH_MARGIN;
     objective.step_mm = POLISH_STEP_MM;
     let optimizer = registry::optimizer(settings.algorithm)?;
