@@ -10,6 +10,7 @@ mod batch_core;
 mod bench_runner;
 mod bvh_equivalence;
 mod contract;
+mod dense_proof;
 mod execute;
 mod mbm_mesh;
 mod mbm_public;

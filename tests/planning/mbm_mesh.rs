@@ -16,6 +16,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query;
 use parry3d_f64::shape::{ConvexPolyhedron, Cuboid, Cylinder, Shape};
+use robot_support::dense::{Proof, joint_rates};
 use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, read, scene};
 use robot_support::{MBM, UrdfCheck};
 
@@ -128,23 +129,38 @@ fn the_mesh_ur5_solves_every_valid_problem_free_of_its_hulls() {
     let rigid: Vec<usize> =
         (0..check.joints.len()).filter(|&j| !JOINTS.contains(&check.joints[j].0.as_str())).collect();
     let pairs = check.checked_pairs_rigid(&disabled_pairs(&check, &read("ur5.srdf")), &rigid);
-    let mut checked = 0;
+    // Per link, its hull's farthest point from the link frame (mm): the reach of the dense proof.
+    let extents: Vec<f64> = hulls
+        .iter()
+        .map(|h| h.as_ref().map_or(0.0, |h| h.points().iter().map(|p| p.length()).fold(0.0, f64::max)))
+        .collect();
+    let rates = joint_rates(&check, &JOINTS, &[0.0; 6], &extents);
+    let (mut checked, mut measured) = (0, 0);
     for (p, outcome) in &results {
         let Ok(result) = outcome else { continue };
         let (family, k) = (p.family_name(), p.index.unwrap());
         let solids: Vec<_> = scene(&format!("{family}/scene{k:04}.yaml")).iter().map(solid).collect();
         let points = result.trajectory.as_ref().expect("a solved problem has a trajectory").points.to_points();
+        let mut proof = Proof::new(rates.clone());
         for (s, w) in points.windows(2).enumerate() {
             let (a, b) = (&w[0].positions, &w[1].positions);
             let largest = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
             let steps = ((largest / DENSE_STEP_RAD).ceil() as usize).max(1);
             for t in (0..=steps).map(|i| i as f64 / steps as f64) {
                 let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-                let m = hull_margin(&check, &hulls, &pairs, &solids, &q);
-                assert!(m > 0.0, "{family} {k}: a hull touches at {m} mm between samples {s} and {} (t = {t})", s + 1);
+                // Measured, or proven above 0 by the last measurement (`robot_support::dense`).
+                let measure = |q: &[f64]| hull_margin(&check, &hulls, &pairs, &solids, q);
+                if let Some(m) = proof.margin_unless_above(&q, f64::MIN_POSITIVE, measure) {
+                    assert!(
+                        m > 0.0,
+                        "{family} {k}: a hull touches at {m} mm between samples {s} and {} (t = {t})",
+                        s + 1
+                    );
+                }
                 checked += 1;
             }
         }
+        measured += proof.measured;
     }
-    eprintln!("{checked} configurations checked against the hulls");
+    eprintln!("{checked} configurations checked against the hulls, {measured} of them measured");
 }

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use eyrie::kinematics::{ArmInput, RobotModel};
 use eyrie::mbm::{MbmProblem, MbmSettings, load_family, run_problems, urdf_arm_from_files};
 use eyrie::pipeline::{PlanError, PlanResult};
+use robot_support::dense::{Proof, extensions, joint_rates, sphere_extents};
 use robot_support::mbm::{JOINTS, Primitive, disabled_pairs, margin, margin_of, read, request, scene, scene_of};
 use robot_support::{MBM, UrdfCheck};
 use serde_json::Value;
@@ -43,6 +44,16 @@ impl Checker {
     fn free(&self, prims: &[Primitive], q: &[f64]) -> bool {
         margin(&self.check, &self.disabled, prims, q, true) >= 0.0
     }
+
+    /// The joint rates of [`robot_support::dense`] for the UR5's spheres (no prismatic joint).
+    fn rates(&self) -> Vec<f64> {
+        joint_rates(&self.check, &JOINTS, &[0.0; 6], &sphere_extents(&self.check))
+    }
+}
+
+/// The joint rates of the spheres of `check` for configurations `points` of `joints`.
+fn rates_along(check: &UrdfCheck, joints: &[&str], points: &[&[f64]]) -> Vec<f64> {
+    joint_rates(check, joints, &extensions(check, joints, points), &sphere_extents(check))
 }
 
 fn arm(urdf: &str) -> (ArmInput, RobotModel) {
@@ -94,10 +105,13 @@ fn every_problem_loads_from_the_spheres_and_the_mesh_urdf() {
 }
 
 /// Every sample of `result`'s trajectory, and the straight joint motion between consecutive
-/// samples at most [`DENSE_STEP_RAD`] apart, is free under the independent checker.
+/// samples at most [`DENSE_STEP_RAD`] apart, is free under the independent checker (measured,
+/// or proven free by the last measurement's margin, `robot_support::dense`).
 fn assert_trajectory_free(checker: &Checker, objects: &[Primitive], result: &PlanResult, what: &str) -> usize {
     let trajectory = result.trajectory.as_ref().expect("a solved problem has a trajectory");
     let points = &trajectory.points.to_points();
+    let measure = |q: &[f64]| margin(&checker.check, &checker.disabled, objects, q, true);
+    let mut proof = Proof::new(checker.rates());
     let mut checked = 0;
     for (k, w) in points.windows(2).enumerate() {
         let (a, b) = (&w[0].positions, &w[1].positions);
@@ -106,11 +120,9 @@ fn assert_trajectory_free(checker: &Checker, objects: &[Primitive], result: &Pla
         for s in 0..steps {
             let t = s as f64 / steps as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-            assert!(
-                checker.free(objects, &q),
-                "{what}: in collision between samples {k} and {} (t = {t}): {q:?}",
-                k + 1
-            );
+            if let Some(m) = proof.margin_unless_above(&q, 0.0, measure) {
+                assert!(m >= 0.0, "{what}: in collision between samples {k} and {} (t = {t}): {q:?}", k + 1);
+            }
             checked += 1;
         }
     }
@@ -168,7 +180,7 @@ fn the_public_families_are_solved_collision_free_and_deterministically() {
         let objects = scene(&format!("{}/scene{:04}.yaml", p.family_name(), p.index.unwrap()));
         configurations += assert_trajectory_free(&checker, &objects, result, &what);
         let margin = |q: &[f64]| margin(&checker.check, &checker.disabled, &objects, q, true);
-        gaps.push(bound_gap(&margin, result, &what));
+        gaps.push(bound_gap(&margin, checker.rates(), result, &what));
     }
     assert_bound_tight(&mut gaps, "ur5_spherized.urdf");
     eprintln!("{configurations} configurations checked along {} trajectories", results.len());
@@ -254,7 +266,10 @@ fn run_shared(
             let points = &result.trajectory.as_ref().expect("a trajectory").points.to_points();
             let objects = objects_of(p);
             let margin = |q: &[f64]| margin_of(&check, &disabled, &objects, &joints, q, true);
-            gaps.push(bound_gap(&margin, result, &what));
+            let path: Vec<&[f64]> = result.path.joints.iter().flatten().map(Vec::as_slice).collect();
+            gaps.push(bound_gap(&margin, rates_along(&check, &joints, &path), result, &what));
+            let samples: Vec<&[f64]> = points.iter().map(|p| p.positions.as_slice()).collect();
+            let mut proof = Proof::new(rates_along(&check, &joints, &samples));
             for (k, w) in points.windows(2).enumerate() {
                 let (a, b) = (&w[0].positions, &w[1].positions);
                 let steps = ((a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max) / DENSE_STEP_RAD).ceil()
@@ -263,7 +278,9 @@ fn run_shared(
                 for s in 0..=steps {
                     let t = s as f64 / steps as f64;
                     let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-                    assert!(free(&objects, &q), "{what}: in collision between samples {k} and {} (t = {t})", k + 1);
+                    if let Some(m) = proof.margin_unless_above(&q, 0.0, margin) {
+                        assert!(m >= 0.0, "{what}: in collision between samples {k} and {} (t = {t})", k + 1);
+                    }
                 }
             }
         }
@@ -274,10 +291,13 @@ fn run_shared(
 
 /// How far (mm) `result`'s `path.min_clearance` sits below the smallest independent `margin`
 /// along its straight joint motions, sampled at most [`DENSE_STEP_RAD`] apart; fails when the
-/// bound is above that minimum, so not a lower bound.
-fn bound_gap(margin: &dyn Fn(&[f64]) -> f64, result: &PlanResult, what: &str) -> f64 {
+/// bound is above that minimum, so not a lower bound. The minimum is exact: a sample is only
+/// skipped when the last measurement (with the joint `rates`, `robot_support::dense`) proves
+/// it no smaller than the smallest margin measured so far, first at the path's own points.
+fn bound_gap(margin: &dyn Fn(&[f64]) -> f64, rates: Vec<f64>, result: &PlanResult, what: &str) -> f64 {
     let joints = result.path.joints.as_ref().expect("arm mode returns joints");
-    let mut dense = f64::INFINITY;
+    let mut dense = joints.iter().map(|q| margin(q)).fold(f64::INFINITY, f64::min);
+    let mut proof = Proof::new(rates);
     for w in joints.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         let steps =
@@ -285,7 +305,9 @@ fn bound_gap(margin: &dyn Fn(&[f64]) -> f64, result: &PlanResult, what: &str) ->
         for s in 0..=steps {
             let t = s as f64 / steps as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-            dense = dense.min(margin(&q));
+            if let Some(m) = proof.margin_unless_above(&q, dense, margin) {
+                dense = dense.min(m);
+            }
         }
     }
     let bound = result.path.min_clearance.expect("a clearance bound");

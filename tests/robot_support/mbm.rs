@@ -158,7 +158,7 @@ pub fn margin_of(
     // Joints that are not planned do not move: their links are one rigid body.
     let rigid: Vec<usize> =
         (0..check.joints.len()).filter(|&j| !joints.contains(&check.joints[j].0.as_str())).collect();
-    for (a, b) in check.checked_pairs_rigid(disabled, &rigid) {
+    for &(a, b) in check.checked_pairs_rigid_once(disabled, &rigid).iter() {
         for (ca, ra) in &world[a] {
             for (cb, rb) in &world[b] {
                 min = min.min((ca - cb).norm() - ra - rb);

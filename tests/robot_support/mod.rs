@@ -6,6 +6,7 @@
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use serde_json::{Map, Value};
 
+pub mod dense;
 pub mod mbm;
 
 /// The shared MotionBenchMaker folder.
@@ -109,7 +110,12 @@ pub struct UrdfCheck {
     pub spheres: Vec<Vec<(Vector3<f64>, f64)>>,
     /// Joints: `(name, type, parent link, child link, origin, axis)`.
     pub joints: Vec<JointRow>,
+    /// [`Self::checked_pairs_rigid`]'s answers by their arguments, computed once each.
+    pairs_memo: std::sync::Mutex<Vec<PairsMemo>>,
 }
+
+/// One memoised [`UrdfCheck::checked_pairs_rigid`]: its arguments and its answer.
+type PairsMemo = (Vec<(usize, usize)>, Vec<usize>, std::sync::Arc<Vec<(usize, usize)>>);
 
 impl UrdfCheck {
     /// Reads `text`.
@@ -152,7 +158,7 @@ impl UrdfCheck {
                 axis,
             ));
         }
-        Self { links, spheres, joints }
+        Self { links, spheres, joints, pairs_memo: std::sync::Mutex::default() }
     }
 
     /// The link pairs a self-collision check looks at: every pair except the SRDF's `disabled`
@@ -160,6 +166,21 @@ impl UrdfCheck {
     pub fn checked_pairs(&self, disabled: &[(usize, usize)]) -> Vec<(usize, usize)> {
         let fixed: Vec<usize> = (0..self.joints.len()).filter(|&j| self.joints[j].1 == "fixed").collect();
         self.checked_pairs_rigid(disabled, &fixed)
+    }
+
+    /// [`Self::checked_pairs_rigid`], computed once per distinct `disabled` and `rigid`.
+    pub fn checked_pairs_rigid_once(
+        &self,
+        disabled: &[(usize, usize)],
+        rigid: &[usize],
+    ) -> std::sync::Arc<Vec<(usize, usize)>> {
+        let mut memo = self.pairs_memo.lock().unwrap();
+        if let Some((_, _, pairs)) = memo.iter().find(|(d, r, _)| d == disabled && r == rigid) {
+            return pairs.clone();
+        }
+        let pairs = std::sync::Arc::new(self.checked_pairs_rigid(disabled, rigid));
+        memo.push((disabled.to_vec(), rigid.to_vec(), pairs.clone()));
+        pairs
     }
 
     /// [`Self::checked_pairs`] where the joints `rigid` (indices) do not move.
