@@ -9,7 +9,7 @@ use parry3d_f64::shape::Segment;
 use super::{Clearances, CollisionModel, Contact, SOLID_CLEARANCE_CAP};
 use crate::collision::bodies::RobotBodies;
 use crate::collision::covering::Covering;
-use crate::collision::fast::{FAR_GAP, RowMask, SELF_FAR_GAP};
+use crate::collision::fast::{FAR_GAP, FastScene, RowMask, SELF_FAR_GAP};
 use crate::math::Real;
 
 /// A mesh robot's body or pair whose balls keep more than this (mm) is not measured exactly:
@@ -24,7 +24,7 @@ thread_local! {
 impl CollisionModel {
     /// Clearances of configuration `q` (rad) into `out`, using `pts` as scratch.
     pub fn clearances_into(&self, q: &[Real], pts: &mut Vec<Vector>, out: &mut Clearances) {
-        if let (Some(r), Some(fast)) = (&self.robot, &self.fast) {
+        if let Some((r, fast)) = self.ball_robot() {
             return r.fast_clearances(q, pts, fast, &self.solids, None, &mut out.capsule, &mut out.pair);
         }
         if let (Some(r), Some(proxy), Some(covering)) = (&self.robot, &self.proxy, &self.covering) {
@@ -61,17 +61,22 @@ impl CollisionModel {
     /// [`Self::clearances_into`] of a ball robot's rows that `only` marks (the others `+inf`);
     /// every row for any other model (see [`Self::has_row_mask`]).
     pub fn marked_clearances_into(&self, q: &[Real], pts: &mut Vec<Vector>, only: &RowMask, out: &mut Clearances) {
-        match (&self.robot, &self.fast) {
-            (Some(r), Some(fast)) => {
+        match self.ball_robot() {
+            Some((r, fast)) => {
                 r.fast_clearances(q, pts, fast, &self.solids, Some(only), &mut out.capsule, &mut out.pair)
             }
-            _ => self.clearances_into(q, pts, out),
+            None => self.clearances_into(q, pts, out),
         }
     }
 
     /// True when [`Self::marked_clearances_into`] measures only the rows marked.
     pub fn has_row_mask(&self) -> bool {
-        self.robot.is_some() && self.fast.is_some()
+        self.ball_robot().is_some()
+    }
+
+    /// A ball robot's bodies and its fast scene: the model whose rows can be measured apart.
+    fn ball_robot(&self) -> Option<(&RobotBodies, &FastScene)> {
+        Some((self.robot.as_ref()?, self.fast.as_deref()?))
     }
 
     /// A mesh robot's clearances for `q` (rad) into `out`: its balls' lower bounds, measured
@@ -120,7 +125,7 @@ impl CollisionModel {
             let d = r.smallest_distance(q, spheres, solids, cl, SOLID_CLEARANCE_CAP, &c.capsule, &c.pair);
             return d.is_finite().then_some(d);
         }
-        if self.robot.is_some() && self.fast.is_some() {
+        if self.ball_robot().is_some() {
             let mut pts = Vec::new();
             let smallest = BALL_CLEARANCES.with_borrow_mut(|c| {
                 self.clearances_into(q, &mut pts, c);
