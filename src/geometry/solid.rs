@@ -178,6 +178,9 @@ impl Solid {
     /// Exact closest approach of segment `a`–`b` (mm), when its signed distance is below
     /// `prediction` (mm); `None` when it is farther.
     pub fn segment_contact(&self, a: &P3, b: &P3, prediction: Real) -> Option<SegmentContact> {
+        if prediction > 0.0 && self.segment_beyond(a, b, prediction) {
+            return None;
+        }
         let (va, vb) = (v(a), v(b));
         let seg = Segment::new(va, vb);
         let identity = ParryPose::identity();
@@ -197,6 +200,19 @@ impl Solid {
         let len2 = ab.length_squared();
         let t = if len2 > 0.0 { ((c.point1 - va).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
         Some(SegmentContact { distance: c.dist, t, ascent: (-c.normal1).to_array() })
+    }
+
+    /// True when segment `a`–`b` is proven farther than `d` (mm) from the solid by its
+    /// bounding ball alone (the ball around the pose's origin holding the shape).
+    pub fn segment_beyond(&self, a: &P3, b: &P3, d: Real) -> bool {
+        let c = self.pose.position;
+        let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let ac = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+        let dot = ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2];
+        let t = if len2 > 0.0 { (dot / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let off: Real = (0..3).map(|k| (ac[k] - t * ab[k]).powi(2)).sum();
+        off.sqrt() - self.bounding_radius > d
     }
 
     /// Signed distance from segment `a`–`b` to the solid (mm, negative penetrating).
@@ -270,5 +286,33 @@ mod tests {
         assert!((d - 50.0).abs() < 1e-9, "{d}");
         let c = m.segment_contact(&[40.0, 50.0, 50.0], &[60.0, 50.0, 50.0], 1.0).unwrap();
         assert!(c.distance < 0.0);
+    }
+
+    #[test]
+    fn the_bounding_ball_proves_only_true_distances() {
+        let turned = Pose { position: [30.0, -20.0, 60.0], quaternion: [0.2, 0.3, 0.1, 0.927_361_849_549_570_3] };
+        let shapes = [
+            solid(SolidKind::Box { size: [200.0, 100.0, 50.0] }, turned),
+            solid(SolidKind::Cylinder { radius: 50.0, length: 400.0 }, turned),
+            solid(SolidKind::Capsule { radius: 40.0, length: 120.0 }, turned),
+        ];
+        // Segments on a grid of chords around the shapes, at several distances.
+        let mut proven = 0;
+        for s in &shapes {
+            for k in 0..400 {
+                let f = k as Real;
+                let a = [(f * 37.0) % 900.0 - 450.0, (f * 53.0) % 900.0 - 450.0, (f * 71.0) % 900.0 - 450.0];
+                let b = [a[1] * 0.5 + 40.0, a[2] - 30.0, a[0] * 0.7];
+                let d = s.segment_signed_distance(&a, &b);
+                for limit in [0.0, 10.0, 50.0, 150.0] {
+                    if s.segment_beyond(&a, &b, limit) {
+                        proven += 1;
+                        assert!(d > limit, "{:?}: proven beyond {limit} at distance {d}", s.kind);
+                        assert!(s.segment_contact(&a, &b, limit).is_none());
+                    }
+                }
+            }
+        }
+        assert!(proven > 100, "the ball proved {proven} of 4800");
     }
 }

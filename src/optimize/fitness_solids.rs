@@ -33,7 +33,7 @@ impl PointProblem {
     pub(super) fn solids_hit(&self, a: &P3, b: &P3) -> bool {
         let mut hit = false;
         self.solids.near_segment(a, b, self.clearance, |s| {
-            hit = hit || s.segment_signed_distance(a, b) < self.clearance;
+            hit = hit || (!s.segment_beyond(a, b, self.clearance) && s.segment_signed_distance(a, b) < self.clearance);
         });
         hit
     }
@@ -42,7 +42,8 @@ impl PointProblem {
     pub(crate) fn solids_strictly_clear(&self, a: &P3, b: &P3) -> bool {
         let mut clear = true;
         self.solids.near_segment(a, b, self.clearance, |s| {
-            clear = clear && s.segment_signed_distance(a, b) > self.clearance;
+            clear =
+                clear && (s.segment_beyond(a, b, self.clearance) || s.segment_signed_distance(a, b) > self.clearance);
         });
         clear
     }
