@@ -3,5 +3,6 @@
 
 pub mod arm_objective;
 pub mod arm_plan;
+pub mod nearest;
 pub mod rrt_connect;
 pub mod shorten;

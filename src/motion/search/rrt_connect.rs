@@ -10,14 +10,15 @@
 //! are uniform in the joint limits intersected with `[min(start, goal) − π, max(start, goal) + π]`
 //! per joint: a window at least 2π wide holds one representative of every pose of a revolute
 //! joint. Randomness comes only from the caller's seed (one [`StdRng`]); nearest neighbours are
-//! found by a flat scan of squared joint distances, in insertion order, so a seed reproduces a
-//! run bit for bit. A run stops at the node cap, the deadline or the cancel flag.
+//! the smallest squared joint distance, the first node on ties ([`super::nearest`]: a k-d tree
+//! that answers as a flat scan would), so a seed reproduces a run bit for bit. A run stops at the node cap, the deadline or the cancel flag.
 
 use std::time::Instant;
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
+use super::nearest::JointIndex;
 use crate::collision::certificate::certify_path;
 use crate::collision::certificate::{EdgeCheck, MotionBound};
 use crate::collision::model::CollisionModel;
@@ -75,16 +76,15 @@ pub enum RrtOutcome {
     Cancelled,
 }
 
-/// One tree: joint vectors in one flat array, with each node's parent.
+/// One tree: its joint vectors (indexed for nearest neighbours), with each node's parent.
 struct Tree {
-    dof: usize,
-    q: Vec<Real>,
+    index: JointIndex,
     parent: Vec<usize>,
 }
 
 impl Tree {
     fn new(root: &[Real]) -> Self {
-        Self { dof: root.len(), q: root.to_vec(), parent: vec![0] }
+        Self { index: JointIndex::new(root), parent: vec![0] }
     }
 
     fn len(&self) -> usize {
@@ -92,25 +92,17 @@ impl Tree {
     }
 
     fn node(&self, i: usize) -> &[Real] {
-        &self.q[i * self.dof..(i + 1) * self.dof]
+        self.index.point(i)
     }
 
     fn push(&mut self, q: &[Real], parent: usize) -> usize {
-        self.q.extend_from_slice(q);
         self.parent.push(parent);
-        self.len() - 1
+        self.index.push(q)
     }
 
     /// The node nearest to `target` (squared Euclidean joint distance; the first on ties).
-    fn nearest(&self, target: &[Real]) -> usize {
-        let mut best = (Real::INFINITY, 0);
-        for (i, q) in self.q.chunks_exact(self.dof).enumerate() {
-            let d: Real = q.iter().zip(target).map(|(a, b)| (a - b) * (a - b)).sum();
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        best.1
+    fn nearest(&mut self, target: &[Real]) -> usize {
+        self.index.nearest(target)
     }
 
     /// Node `i` and its ancestors up to the root, in that order.
