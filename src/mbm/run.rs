@@ -120,6 +120,12 @@ pub fn run_problems(
     on_plan: &mut dyn FnMut(&MbmProblem, &Result<PlanResult, PlanError>),
 ) -> Result<MbmReport, PlanError> {
     let deadline = settings.deadline_ms.map(|ms| (Instant::now() + Duration::from_millis(ms), ms));
+    // Every problem's plan and validity check resolve the same arm: pinned, it is built once,
+    // at any size (a mesh robot's input is often above the cache's size for unpinned ones).
+    let _pinned = match arm {
+        ArmInput::Urdf(input) => Some(crate::kinematics::robot::cache::pin(input)?),
+        _ => None,
+    };
     let mut rows: Vec<MbmRow> = Vec::with_capacity(problems.len());
     for (k, problem) in problems.iter().enumerate() {
         if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
