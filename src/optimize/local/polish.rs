@@ -23,6 +23,7 @@ pub struct Bfgs {
     x: Vec<Real>,
     f: Real,
     g: Vec<Real>,
+    /// The inverse-Hessian estimate by columns: `h[j · dim + i] = H_ij`.
     h: Vec<Real>,
     started: bool,
     scaled: bool,
@@ -132,7 +133,7 @@ impl Bfgs {
         if sy > 1e-12 * (ss * yy).sqrt() && sy > 0.0 {
             if !self.scaled {
                 let scale = sy / yy;
-                self.h = identity(d).into_iter().map(|v| v * scale).collect();
+                set_scaled_identity(&mut self.h, d, scale);
                 self.scaled = true;
             }
             self.update_inverse_hessian(sy);
@@ -151,15 +152,13 @@ impl Bfgs {
         let d = self.dim;
         let rho = 1.0 / sy;
         let (s, y, h, hy) = (&self.s, &self.y, &mut self.h, &mut self.hy);
-        for i in 0..d {
-            hy[i] = h[i * d..(i + 1) * d].iter().zip(y.iter()).map(|(a, b)| a * b).sum();
-        }
+        matrix_times(h, d, y, hy);
         let yhy: Real = y.iter().zip(hy.iter()).map(|(a, b)| a * b).sum();
         let c = rho * rho * yhy + rho;
-        for i in 0..d {
-            let row = &mut h[i * d..(i + 1) * d];
-            for j in 0..d {
-                row[j] += c * s[i] * s[j] - rho * (hy[i] * s[j] + s[i] * hy[j]);
+        for (j, column) in h.chunks_exact_mut(d).enumerate() {
+            let (sj, hyj) = (s[j], hy[j]);
+            for ((h, &si), &hyi) in column.iter_mut().zip(s.iter()).zip(hy.iter()) {
+                *h += c * si * sj - rho * (hyi * sj + si * hyj);
             }
         }
     }
@@ -168,8 +167,9 @@ impl Bfgs {
     /// descent direction. The first direction is scaled to `first_step`.
     fn new_direction(&mut self) {
         let d = self.dim;
-        for i in 0..d {
-            self.direction[i] = -self.h[i * d..(i + 1) * d].iter().zip(&self.g).map(|(a, b)| a * b).sum::<Real>();
+        matrix_times(&self.h, d, &self.g, &mut self.direction);
+        for v in &mut self.direction {
+            *v = -*v;
         }
         self.slope = self.direction.iter().zip(&self.g).map(|(a, b)| a * b).sum();
         let g_norm = self.g.iter().map(|v| v * v).sum::<Real>().sqrt();
@@ -179,7 +179,7 @@ impl Bfgs {
         }
         if !self.scaled || self.slope >= 0.0 {
             let scale = self.first_step / g_norm;
-            self.h = identity(d);
+            set_scaled_identity(&mut self.h, d, 1.0);
             self.scaled = false;
             for i in 0..d {
                 self.direction[i] = -scale * self.g[i];
@@ -187,6 +187,31 @@ impl Bfgs {
             self.slope = -scale * g_norm * g_norm;
         }
         self.alpha = 1.0;
+    }
+}
+
+/// The `d × d` matrix held by columns in `columns`, times `v`, into `out`. Each entry's sum
+/// runs in column order from −0, as `Iterator::sum` over the row would, bit for bit; going
+/// column by column only makes the sums independent, so that they vectorise.
+fn matrix_times(columns: &[Real], d: usize, v: &[Real], out: &mut [Real]) {
+    let out = &mut out[..d];
+    out.fill(-0.0);
+    if d == 0 {
+        return;
+    }
+    for (column, &vj) in columns.chunks_exact(d).zip(v) {
+        for (o, &m) in out.iter_mut().zip(column) {
+            *o += m * vj;
+        }
+    }
+}
+
+/// Sets the `d × d` matrix `h` to `scale` times the identity, in place.
+fn set_scaled_identity(h: &mut Vec<Real>, d: usize, scale: Real) {
+    h.clear();
+    h.resize(d * d, 0.0);
+    for i in 0..d {
+        h[i * d + i] = scale;
     }
 }
 
@@ -230,5 +255,30 @@ mod tests {
             b.step(&Quadratic);
         }
         assert!((b.point()[0] - 1.0).abs() < 1e-6 && (b.point()[1] + 2.0).abs() < 1e-6, "{:?}", b.point());
+    }
+
+    #[test]
+    fn matrix_times_gives_each_rows_own_sum_bit_for_bit() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as Real / (1u64 << 53) as Real * 2.0 - 1.0
+        };
+        for d in [1, 3, 7, 8, 9, 17, 144] {
+            // Row-major `m`, handed over by columns.
+            let m: Vec<Real> = (0..d * d).map(|_| next() * 1e3).collect();
+            let columns: Vec<Real> = (0..d * d).map(|k| m[(k % d) * d + k / d]).collect();
+            let v: Vec<Real> = (0..d).map(|_| if d == 3 { 0.0 } else { next() }).collect();
+            let mut out = vec![0.0; d];
+            matrix_times(&columns, d, &v, &mut out);
+            for i in 0..d {
+                let row: Real = m[i * d..(i + 1) * d].iter().zip(&v).map(|(a, b)| a * b).sum();
+                assert_eq!(out[i].to_bits(), row.to_bits(), "d {d} row {i}");
+            }
+        }
+        let mut none = [];
+        matrix_times(&[], 0, &[], &mut none);
     }
 }
