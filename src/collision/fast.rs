@@ -75,11 +75,15 @@ struct Placed {
     balls: Vec<[Real; 4]>,
     /// Every group's holding ball.
     groups: Vec<[Real; 4]>,
+    /// Per group, whether its balls and holding ball are placed (a masked measurement places
+    /// only the groups it reads).
+    done: Vec<bool>,
 }
 
 thread_local! {
     /// The balls of the configuration being checked.
-    static PLACED: RefCell<Placed> = const { RefCell::new(Placed { balls: Vec::new(), groups: Vec::new() }) };
+    static PLACED: RefCell<Placed> =
+        const { RefCell::new(Placed { balls: Vec::new(), groups: Vec::new(), done: Vec::new() }) };
 }
 
 #[inline]
@@ -114,6 +118,43 @@ impl RobotBodies {
             let f = &frames[g.frame];
             let c = f.rotation * g.center + f.origin;
             placed.groups.push([c.x, c.y, c.z, g.radius]);
+        }
+        placed.done.clear();
+        placed.done.resize(self.groups.len(), true);
+        flange
+    }
+
+    /// Frames for `q` (rad) and, in `placed`, only the balls of the groups `mask` reads (its
+    /// links, and both links of its pair blocks); the flange frame.
+    fn place_marked(&self, q: &[Real], frames: &mut [Frame], placed: &mut Placed, mask: &RowMask) -> Frame {
+        let flange = self.chain.frames_into(q, &mut frames[..self.frame_count()]);
+        placed.balls.resize(self.bodies.len(), [0.0; 4]);
+        placed.groups.resize(self.group_balls.len(), [0.0; 4]);
+        placed.done.clear();
+        placed.done.resize(self.groups.len(), false);
+        let marked_blocks = self.pair_blocks.iter().zip(&mask.blocks).filter(|(_, m)| **m);
+        let wanted = mask
+            .links
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| **m)
+            .map(|(k, _)| k)
+            .chain(marked_blocks.flat_map(|(b, _)| [b.a, b.b]));
+        for k in wanted {
+            if placed.done[k] {
+                continue;
+            }
+            placed.done[k] = true;
+            let (start, end) = self.groups[k];
+            for (b, out) in self.bodies[start..end].iter().zip(&mut placed.balls[start..end]) {
+                let f = &frames[b.frame];
+                let c = f.rotation * b.center + f.origin;
+                *out = [c.x, c.y, c.z, b.radius];
+            }
+            let g = &self.group_balls[k];
+            let f = &frames[g.frame];
+            let c = f.rotation * g.center + f.origin;
+            placed.groups[k] = [c.x, c.y, c.z, g.radius];
         }
         flange
     }
@@ -155,7 +196,10 @@ impl RobotBodies {
     ) {
         let mut frames = [Frame::identity(); crate::kinematics::robot::arm::MAX_JOINTS + 1];
         PLACED.with_borrow_mut(|placed| {
-            let flange = self.place_balls(q, &mut frames, placed);
+            let flange = match only {
+                Some(mask) => self.place_marked(q, &mut frames, placed, mask),
+                None => self.place_balls(q, &mut frames, placed),
+            };
             let balls = &placed.balls;
             pts.clear();
             pts.extend(frames[..self.frame_count()].iter().map(|f| Vector::new(f.origin.x, f.origin.y, f.origin.z)));

@@ -77,15 +77,48 @@ fn check(scenes: &[ShapeScene]) {
 /// finalists): before, the worst seeds ended in a longer class (312: 1.0122 on 15 of 30 seeds,
 /// 313: 1.0301, 311: 1.0113), now every seed is within 0.02 % of the reference (which IGEO's
 /// paths undercut by up to 0.02 %).
+///
+/// One test per scene, so that the test threads share them out.
 #[test]
-fn igeo_reaches_the_shortest_length_among_solids() {
-    check(&[shaped(301, 2), shaped(302, 3), shaped(311, 1), shaped(312, 3), shaped(313, 4)]);
+fn igeo_reaches_the_shortest_length_among_solids_301() {
+    check(&[shaped(301, 2)]);
 }
 
-/// Scenes drawn after the selection was fixed (seeds 321-324), none of them tuned on.
+/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
 #[test]
-fn igeo_reaches_the_shortest_length_among_unseen_solids() {
-    check(&[shaped(321, 2), shaped(322, 3), shaped(323, 4), shaped(324, 1)]);
+fn igeo_reaches_the_shortest_length_among_solids_302() {
+    check(&[shaped(302, 3)]);
+}
+
+/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
+#[test]
+fn igeo_reaches_the_shortest_length_among_solids_311() {
+    check(&[shaped(311, 1)]);
+}
+
+/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
+#[test]
+fn igeo_reaches_the_shortest_length_among_solids_312() {
+    check(&[shaped(312, 3)]);
+}
+
+/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
+#[test]
+fn igeo_reaches_the_shortest_length_among_solids_313() {
+    check(&[shaped(313, 4)]);
+}
+
+/// Scenes drawn after the selection was fixed (seeds 321-324), none of them tuned on; two per
+/// test, so that the test threads share them out.
+#[test]
+fn igeo_reaches_the_shortest_length_among_unseen_solids_321_322() {
+    check(&[shaped(321, 2), shaped(322, 3)]);
+}
+
+/// See [`igeo_reaches_the_shortest_length_among_unseen_solids_321_322`].
+#[test]
+fn igeo_reaches_the_shortest_length_among_unseen_solids_323_324() {
+    check(&[shaped(323, 4), shaped(324, 1)]);
 }
 
 /// Per seed: the ratio with and without the straight-line candidate, on the scenes that miss.

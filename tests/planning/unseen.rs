@@ -95,20 +95,23 @@ fn cluttered_scenes_reach_the_shortest_length() {
 /// missed (mean 1.01716, worst 1.02834: the shortest path threads 27-58 mm off the line
 /// between spheres, a class the flock's memories rarely reach) until the straight line became
 /// a refined candidate; since then every scene is within 1.00014 (2026-12-16).
+///
+/// In two tests (paper-like, cluttered), so that the test threads share them out.
 #[test]
-fn unseen_generator_seeds_reach_the_shortest_length() {
-    let scenes = [
-        paper_like(150, 1),
-        paper_like(151, 2),
-        paper_like(152, 3),
-        paper_like(153, 4),
-        cluttered(250, 6),
-        cluttered(251, 10),
-        cluttered(252, 16),
-        cluttered(253, 20),
-    ];
+fn unseen_generator_seeds_reach_the_shortest_length_paper_like() {
+    check_unseen(&[paper_like(150, 1), paper_like(151, 2), paper_like(152, 3), paper_like(153, 4)]);
+}
+
+/// See [`unseen_generator_seeds_reach_the_shortest_length_paper_like`].
+#[test]
+fn unseen_generator_seeds_reach_the_shortest_length_cluttered() {
+    check_unseen(&[cluttered(250, 6), cluttered(251, 10), cluttered(252, 16), cluttered(253, 20)]);
+}
+
+/// Mean ≤ 1.001 and worst ≤ 1.005 × the reference on every scene of `scenes`, 30 seeds each.
+fn check_unseen(scenes: &[Scene]) {
     let mut failed = Vec::new();
-    for scene in &scenes {
+    for scene in scenes {
         let reference = reference_length(scene);
         let (mean, worst) = mean_and_worst(&ratios(scene, reference, 30));
         eprintln!("{}: mean {mean:.5} worst {worst:.5} (x reference {reference:.3})", scene.name);
