@@ -73,52 +73,31 @@ fn check(scenes: &[ShapeScene]) {
     assert!(failed.is_empty(), "{failed:?}");
 }
 
-/// The scenes the selection was tuned on (detours from three stations along the line, five
-/// finalists): before, the worst seeds ended in a longer class (312: 1.0122 on 15 of 30 seeds,
-/// 313: 1.0301, 311: 1.0113), now every seed is within 0.02 % of the reference (which IGEO's
-/// paths undercut by up to 0.02 %).
-///
-/// One test per scene, so that the test threads share them out.
-#[test]
-fn igeo_reaches_the_shortest_length_among_solids_301() {
-    check(&[shaped(301, 2)]);
+/// One test per group of scenes, so that the test threads share them out.
+macro_rules! scene_tests {
+    ($($(#[$doc:meta])* $name:ident: [$($scene:expr),+];)+) => {
+        $($(#[$doc])* #[test] fn $name() { check(&[$($scene),+]); })+
+    };
 }
 
-/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
-#[test]
-fn igeo_reaches_the_shortest_length_among_solids_302() {
-    check(&[shaped(302, 3)]);
-}
-
-/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
-#[test]
-fn igeo_reaches_the_shortest_length_among_solids_311() {
-    check(&[shaped(311, 1)]);
-}
-
-/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
-#[test]
-fn igeo_reaches_the_shortest_length_among_solids_312() {
-    check(&[shaped(312, 3)]);
-}
-
-/// See [`igeo_reaches_the_shortest_length_among_solids_301`].
-#[test]
-fn igeo_reaches_the_shortest_length_among_solids_313() {
-    check(&[shaped(313, 4)]);
-}
-
-/// Scenes drawn after the selection was fixed (seeds 321-324), none of them tuned on; two per
-/// test, so that the test threads share them out.
-#[test]
-fn igeo_reaches_the_shortest_length_among_unseen_solids_321_322() {
-    check(&[shaped(321, 2), shaped(322, 3)]);
-}
-
-/// See [`igeo_reaches_the_shortest_length_among_unseen_solids_321_322`].
-#[test]
-fn igeo_reaches_the_shortest_length_among_unseen_solids_323_324() {
-    check(&[shaped(323, 4), shaped(324, 1)]);
+scene_tests! {
+    /// The scenes the selection was tuned on (detours from three stations along the line, five
+    /// finalists): before, the worst seeds ended in a longer class (312: 1.0122 on 15 of 30
+    /// seeds, 313: 1.0301, 311: 1.0113), now every seed is within 0.02 % of the reference
+    /// (which IGEO's paths undercut by up to 0.02 %).
+    igeo_reaches_the_shortest_length_among_solids_301: [shaped(301, 2)];
+    /// See `_301`.
+    igeo_reaches_the_shortest_length_among_solids_302: [shaped(302, 3)];
+    /// See `_301`.
+    igeo_reaches_the_shortest_length_among_solids_311: [shaped(311, 1)];
+    /// See `_301`.
+    igeo_reaches_the_shortest_length_among_solids_312: [shaped(312, 3)];
+    /// See `_301`.
+    igeo_reaches_the_shortest_length_among_solids_313: [shaped(313, 4)];
+    /// Scenes drawn after the selection was fixed (seeds 321-324), none of them tuned on.
+    igeo_reaches_the_shortest_length_among_unseen_solids_321_322: [shaped(321, 2), shaped(322, 3)];
+    /// See `_321_322`.
+    igeo_reaches_the_shortest_length_among_unseen_solids_323_324: [shaped(323, 4), shaped(324, 1)];
 }
 
 /// Per seed: the ratio with and without the straight-line candidate, on the scenes that miss.
