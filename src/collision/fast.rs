@@ -19,7 +19,7 @@ use crate::collision::bodies::{PairBlock, RobotBodies};
 use crate::geometry::point_solid::PointSolid;
 use crate::geometry::{Solids, Sphere};
 use crate::kinematics::Frame;
-use crate::math::Real;
+use crate::math::{Real, Vec3};
 
 /// Beyond this gap (mm) between a link's box and a solid's box, the gap stands in for every
 /// ball's distance (a lower bound; the certificate needs no more when this far).
@@ -75,8 +75,8 @@ struct Placed {
     balls: Vec<[Real; 4]>,
     /// Every group's holding ball.
     groups: Vec<[Real; 4]>,
-    /// Per group, whether its balls and holding ball are placed (a masked measurement places
-    /// only the groups it reads).
+    /// Per group, whether [`RobotBodies::place_marked`] has placed its balls and holding ball
+    /// (read only there).
     done: Vec<bool>,
 }
 
@@ -84,6 +84,14 @@ thread_local! {
     /// The balls of the configuration being checked.
     static PLACED: RefCell<Placed> =
         const { RefCell::new(Placed { balls: Vec::new(), groups: Vec::new(), done: Vec::new() }) };
+}
+
+/// The world ball `[x, y, z, radius]` (mm) of a ball centred at `center` in moving frame `frame`.
+#[inline]
+fn world_ball(frames: &[Frame], frame: usize, center: &Vec3, radius: Real) -> [Real; 4] {
+    let f = &frames[frame];
+    let c = f.rotation * center + f.origin;
+    [c.x, c.y, c.z, radius]
 }
 
 #[inline]
@@ -102,11 +110,7 @@ impl RobotBodies {
     fn balls_into(&self, q: &[Real], frames: &mut [Frame], balls: &mut Vec<[Real; 4]>) -> Frame {
         let flange = self.chain.frames_into(q, &mut frames[..self.frame_count()]);
         balls.clear();
-        for b in &self.bodies {
-            let f = &frames[b.frame];
-            let c = f.rotation * b.center + f.origin;
-            balls.push([c.x, c.y, c.z, b.radius]);
-        }
+        balls.extend(self.bodies.iter().map(|b| world_ball(frames, b.frame, &b.center, b.radius)));
         flange
     }
 
@@ -114,13 +118,7 @@ impl RobotBodies {
     fn place_balls(&self, q: &[Real], frames: &mut [Frame], placed: &mut Placed) -> Frame {
         let flange = self.balls_into(q, frames, &mut placed.balls);
         placed.groups.clear();
-        for g in &self.group_balls {
-            let f = &frames[g.frame];
-            let c = f.rotation * g.center + f.origin;
-            placed.groups.push([c.x, c.y, c.z, g.radius]);
-        }
-        placed.done.clear();
-        placed.done.resize(self.groups.len(), true);
+        placed.groups.extend(self.group_balls.iter().map(|g| world_ball(frames, g.frame, &g.center, g.radius)));
         flange
     }
 
@@ -147,14 +145,10 @@ impl RobotBodies {
             placed.done[k] = true;
             let (start, end) = self.groups[k];
             for (b, out) in self.bodies[start..end].iter().zip(&mut placed.balls[start..end]) {
-                let f = &frames[b.frame];
-                let c = f.rotation * b.center + f.origin;
-                *out = [c.x, c.y, c.z, b.radius];
+                *out = world_ball(frames, b.frame, &b.center, b.radius);
             }
             let g = &self.group_balls[k];
-            let f = &frames[g.frame];
-            let c = f.rotation * g.center + f.origin;
-            placed.groups[k] = [c.x, c.y, c.z, g.radius];
+            placed.groups[k] = world_ball(frames, g.frame, &g.center, g.radius);
         }
         flange
     }

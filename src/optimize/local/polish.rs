@@ -215,11 +215,10 @@ fn set_scaled_identity(h: &mut Vec<Real>, d: usize, scale: Real) {
     }
 }
 
+/// The `d × d` identity.
 fn identity(d: usize) -> Vec<Real> {
-    let mut h = vec![0.0; d * d];
-    for i in 0..d {
-        h[i * d + i] = 1.0;
-    }
+    let mut h = Vec::new();
+    set_scaled_identity(&mut h, d, 1.0);
     h
 }
 
