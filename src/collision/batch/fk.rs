@@ -26,14 +26,15 @@ impl<const L: usize> LaneFrame<L> {
     #[inline(always)]
     pub fn place(&self, ball: &LaneBall) -> [Lanes<L>; 3] {
         let c = ball.center;
-        std::array::from_fn(|i| {
+        // Plain loops: `std::array::from_fn` here is not inlined, and costs more than the sums.
+        let mut out = [[0.0; L]; 3];
+        for i in 0..3 {
             let r = &self.r[i];
-            let mut out = [0.0; L];
             for k in 0..L {
-                out[k] = r[0][k] * c[0] + r[1][k] * c[1] + r[2][k] * c[2] + self.o[i][k];
+                out[i][k] = r[0][k] * c[0] + r[1][k] * c[1] + r[2][k] * c[2] + self.o[i][k];
             }
-            out
-        })
+        }
+        out
     }
 }
 
@@ -54,7 +55,7 @@ fn set_column<const L: usize>(r: &mut [[Lanes<L>; 3]; 3], j: usize, c: [Lanes<L>
 /// `a · s + b · c` per component of two columns.
 #[inline(always)]
 fn mix_columns<const L: usize>(a: &[Lanes<L>; 3], s: &Lanes<L>, b: &[Lanes<L>; 3], c: &Lanes<L>) -> [Lanes<L>; 3] {
-    std::array::from_fn(|i| mix(&a[i], s, &b[i], c))
+    [mix(&a[0], s, &b[0], c), mix(&a[1], s, &b[1], c), mix(&a[2], s, &b[2], c)]
 }
 
 /// The frame after `joint` at positions `v` (rad or m), from the previous frame `p`.
@@ -77,16 +78,10 @@ pub fn apply<const L: usize>(p: &LaneFrame<L>, joint: &LaneJoint, v: &Lanes<L>) 
     }
     match joint.turn {
         Turn::Slide(axis) => {
-            let d: [Lanes<L>; 3] = std::array::from_fn(|i| {
-                let mut out = [0.0; L];
-                for k in 0..L {
-                    out[k] = r[i][0][k] * axis[0] + r[i][1][k] * axis[1] + r[i][2][k] * axis[2];
-                }
-                out
-            });
             for i in 0..3 {
                 for k in 0..L {
-                    o[i][k] += d[i][k] * v[k];
+                    let d = r[i][0][k] * axis[0] + r[i][1][k] * axis[1] + r[i][2][k] * axis[2];
+                    o[i][k] += d * v[k];
                 }
             }
         }
@@ -106,22 +101,18 @@ pub fn apply<const L: usize>(p: &LaneFrame<L>, joint: &LaneJoint, v: &Lanes<L>) 
         }
         Turn::Axis(k) => {
             let (s, c) = sin_cos(v);
-            let w: Lanes<L> = std::array::from_fn(|l| 1.0 - c[l]);
             // Rodrigues: M = c I + s [k]× + (1 − c) k kᵀ.
-            let entry = |i: usize, j: usize| -> Lanes<L> {
-                let cross = match (i, j) {
-                    (0, 1) => -k[2],
-                    (0, 2) => k[1],
-                    (1, 0) => k[2],
-                    (1, 2) => -k[0],
-                    (2, 0) => -k[1],
-                    (2, 1) => k[0],
-                    _ => 0.0,
-                };
-                let diag = if i == j { 1.0 } else { 0.0 };
-                std::array::from_fn(|l| c[l] * diag + s[l] * cross + w[l] * (k[i] * k[j]))
-            };
-            let mm: [[Lanes<L>; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| entry(i, j)));
+            let cross = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
+            let mut mm = [[[0.0; L]; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let diag = if i == j { 1.0 } else { 0.0 };
+                    let kk = k[i] * k[j];
+                    for l in 0..L {
+                        mm[i][j][l] = c[l] * diag + s[l] * cross[i][j] + (1.0 - c[l]) * kk;
+                    }
+                }
+            }
             let a = r;
             for i in 0..3 {
                 for j in 0..3 {

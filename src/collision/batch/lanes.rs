@@ -71,6 +71,12 @@ pub fn any<const L: usize>(m: &[bool; L]) -> bool {
     m.iter().fold(false, |a, b| a | b)
 }
 
+/// True when some lane is at most `t`.
+#[inline(always)]
+pub fn any_at_most<const L: usize>(v: &Lanes<L>, t: f32) -> bool {
+    v.iter().fold(false, |a, &x| a | (x <= t))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -85,37 +85,47 @@ impl LaneObstacle {
     pub fn value<const L: usize>(&self, c: &[Lanes<L>; 3]) -> Lanes<L> {
         let mut out = [0.0; L];
         let o = &self.origin;
-        if let LaneShape::Sphere = self.shape {
-            for k in 0..L {
-                let (x, y, z) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
-                out[k] = x * x + y * y + z * z;
-            }
-            return out;
-        }
+        // One lane loop per shape, so that each vectorises (a match inside the loop does not).
         let r = &self.rows;
-        for k in 0..L {
+        let local = |k: usize| {
             let (x, y, z) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
-            let l0 = r[0][0] * x + r[0][1] * y + r[0][2] * z;
-            let l1 = r[1][0] * x + r[1][1] * y + r[1][2] * z;
-            let l2 = r[2][0] * x + r[2][1] * y + r[2][2] * z;
-            out[k] = match self.shape {
-                LaneShape::Box(h) => {
+            (
+                r[0][0] * x + r[0][1] * y + r[0][2] * z,
+                r[1][0] * x + r[1][1] * y + r[1][2] * z,
+                r[2][0] * x + r[2][1] * y + r[2][2] * z,
+            )
+        };
+        match self.shape {
+            LaneShape::Box(h) => {
+                for k in 0..L {
+                    let (l0, l1, l2) = local(k);
                     let q0 = (l0.abs() - h[0]).max(0.0);
                     let q1 = (l1.abs() - h[1]).max(0.0);
                     let q2 = (l2.abs() - h[2]).max(0.0);
-                    q0 * q0 + q1 * q1 + q2 * q2
+                    out[k] = q0 * q0 + q1 * q1 + q2 * q2;
                 }
-                LaneShape::Cylinder(radius, half) => {
+            }
+            LaneShape::Cylinder(radius, half) => {
+                for k in 0..L {
+                    let (l0, l1, l2) = local(k);
                     let dr = ((l0 * l0 + l1 * l1).sqrt() - radius).max(0.0);
                     let dz = (l2.abs() - half).max(0.0);
-                    dr * dr + dz * dz
+                    out[k] = dr * dr + dz * dz;
                 }
-                LaneShape::Capsule(half) => {
+            }
+            LaneShape::Capsule(half) => {
+                for k in 0..L {
+                    let (l0, l1, l2) = local(k);
                     let z = l2 - l2.clamp(-half, half);
-                    l0 * l0 + l1 * l1 + z * z
+                    out[k] = l0 * l0 + l1 * l1 + z * z;
                 }
-                LaneShape::Sphere => x * x + y * y + z * z,
-            };
+            }
+            LaneShape::Sphere => {
+                for k in 0..L {
+                    let (x, y, z) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
+                    out[k] = x * x + y * y + z * z;
+                }
+            }
         }
         out
     }

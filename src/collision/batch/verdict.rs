@@ -11,7 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::fk::{LaneFrame, frames_into};
-use super::lanes::{Lanes, any};
+use super::lanes::{Lanes, any, any_at_most};
 use super::layout::Layout;
 use super::scene::LaneScene;
 
@@ -43,6 +43,7 @@ pub struct LaneVerdict<const L: usize> {
 pub struct Scratch<const L: usize> {
     frames: Vec<LaneFrame<L>>,
     centres: Vec<[Lanes<L>; 3]>,
+    holds: Vec<[Lanes<L>; 3]>,
     placed: Vec<bool>,
 }
 
@@ -99,15 +100,20 @@ pub fn check<const L: usize>(
     s.placed.clear();
     s.placed.resize(layout.groups.len(), false);
     frames_into(&layout.joints, q, &mut s.frames);
+    // Every holding ball once: the obstacles and the self blocks both read them.
+    s.holds.clear();
+    for group in &layout.groups {
+        let hold = s.frames[group.hold.frame].place(&group.hold);
+        s.holds.push(hold);
+    }
     let mut out = LaneVerdict { hit: [false; L], near: [false; L] };
     let done = |out: &LaneVerdict<L>| any(&out.hit) || stop_at_near && any(&out.near);
     for (g, group) in layout.groups.iter().enumerate() {
         let pad = pads.map_or(0.0, |p| p.group[g]);
-        let hold = s.frames[group.hold.frame].place(&group.hold);
         for o in &scene.obstacles {
-            let v = o.value(&hold);
+            let v = o.value(&s.holds[g]);
             let t = upper(o.grow + group.hold.radius + pad);
-            if !any(&v.map(|v| v <= t)) {
+            if !any_at_most(&v, t) {
                 continue;
             }
             place(layout, g, s);
@@ -129,10 +135,8 @@ pub fn check<const L: usize>(
     for (k, block) in layout.blocks.iter().enumerate() {
         let pad = pads.map_or(0.0, |p| p.block[k]);
         let (ga, gb) = (&layout.groups[block.a], &layout.groups[block.b]);
-        let ca = s.frames[ga.hold.frame].place(&ga.hold);
-        let cb = s.frames[gb.hold.frame].place(&gb.hold);
         let t = upper(ga.hold.radius + gb.hold.radius - block.inset + pad);
-        if !any(&squared_distance(&ca, &cb).map(|v| v <= t)) {
+        if !any_at_most(&squared_distance(&s.holds[block.a], &s.holds[block.b]), t) {
             continue;
         }
         place(layout, block.a, s);
