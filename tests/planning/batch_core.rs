@@ -54,6 +54,17 @@ fn the_batched_verdict_is_the_independent_checkers_outside_the_f32_tolerance() {
             let q: Vec<f64> = start.iter().map(|a| a + spread * uniform(&mut state)).collect();
             let m = margin(&check, &disabled, &prims, &q, true);
             let verdict = core.verdict(&q);
+            // One configuration alone (lanes across the links) and in a batch of eight (lanes
+            // across configurations) give the same verdict.
+            let eight = core.verdicts(&[&q]);
+            let in_batch = if eight.hit[0] {
+                Verdict::Hit
+            } else if eight.near[0] {
+                Verdict::Near
+            } else {
+                Verdict::Free
+            };
+            assert_eq!(verdict, in_batch, "alone and in a batch at {q:?}");
             let band = 2.0 * F32_TOLERANCE as f64;
             match verdict {
                 Verdict::Free => assert!(m > -1e-9, "batched free, independent margin {m} at {q:?}"),

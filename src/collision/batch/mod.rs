@@ -55,6 +55,7 @@ pub mod fk;
 pub mod lanes;
 pub mod layout;
 pub mod scene;
+pub mod single;
 pub mod verdict;
 
 use std::cell::RefCell;
@@ -64,6 +65,7 @@ use crate::geometry::{Solids, Sphere};
 use crate::math::Real;
 use layout::Layout;
 use scene::LaneScene;
+use single::{OneScratch, check_one};
 use verdict::{LaneVerdict, Scratch, check};
 
 pub use verdict::F32_TOLERANCE;
@@ -92,7 +94,7 @@ pub enum Verdict {
 }
 
 thread_local! {
-    static ONE: RefCell<Scratch<1>> = RefCell::new(Scratch::default());
+    static ONE: RefCell<OneScratch> = RefCell::new(OneScratch::default());
     static MANY: RefCell<Scratch<WIDTH>> = RefCell::new(Scratch::default());
 }
 
@@ -120,7 +122,7 @@ impl BatchCore {
             for (l, x) in lanes.iter_mut().zip(q) {
                 l[0] = *x as f32;
             }
-            let v = check(&self.layout, &self.scene, &lanes[..self.layout.dof], None, false, s);
+            let v = check_one(&self.layout, &self.scene, &lanes[..self.layout.dof], s);
             if v.hit[0] {
                 Verdict::Hit
             } else if v.near[0] {

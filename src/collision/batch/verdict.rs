@@ -49,14 +49,14 @@ pub struct Scratch<const L: usize> {
 
 /// `(a − t)²`, or −1 (no value is below) when `a − t` is negative.
 #[inline(always)]
-fn lower(a: f32) -> f32 {
+pub(super) fn lower(a: f32) -> f32 {
     let t = a - F32_TOLERANCE;
     if t >= 0.0 { t * t } else { -1.0 }
 }
 
 /// `(a + t)²`, or −1 when `a + t` is negative.
 #[inline(always)]
-fn upper(a: f32) -> f32 {
+pub(super) fn upper(a: f32) -> f32 {
     let t = a + F32_TOLERANCE;
     if t >= 0.0 { t * t } else { -1.0 }
 }
@@ -76,7 +76,7 @@ fn place<const L: usize>(layout: &Layout, g: usize, s: &mut Scratch<L>) {
 }
 
 #[inline(always)]
-fn squared_distance<const L: usize>(a: &[Lanes<L>; 3], b: &[Lanes<L>; 3]) -> Lanes<L> {
+pub(super) fn squared_distance<const L: usize>(a: &[Lanes<L>; 3], b: &[Lanes<L>; 3]) -> Lanes<L> {
     let mut out = [0.0; L];
     for k in 0..L {
         let (x, y, z) = (a[0][k] - b[0][k], a[1][k] - b[1][k], a[2][k] - b[2][k]);
