@@ -4,8 +4,9 @@
 //! (mm) bound how far a ball (of the link, or relative to the other ball of the pair) moves
 //! between consecutive samples. See [`super`] for why a free answer is a proof.
 
+use super::dispatch::check_widest;
 use super::lanes::Lanes;
-use super::verdict::{Pads, Scratch, check};
+use super::verdict::{Pads, Scratch};
 use super::{BatchCore, WIDTH};
 use crate::math::Real;
 
@@ -91,7 +92,8 @@ pub fn sweep(
             }
         }
         let pads = Pads { group: &s.group_pad, block: &s.block_pad };
-        let v = check(&core.layout, &core.scene, &s.q, Some(pads), true, &mut s.lanes);
+        let (q, lanes) = (&s.q, &mut s.lanes);
+        let v = check_widest(&core.layout, &core.scene, q, Some(pads), true, lanes);
         if v.hit.iter().any(|h| *h) {
             return Sweep::Blocked;
         }

@@ -128,7 +128,7 @@ pub fn apply<const L: usize>(p: &LaneFrame<L>, joint: &LaneJoint, v: &Lanes<L>) 
 
 /// Every moving frame (world first) for the configurations `q` (`q[var]` holds one lane per
 /// configuration) into `out`, which holds one frame per chain joint plus one.
-#[inline]
+#[inline(always)]
 pub fn frames_into<const L: usize>(joints: &[LaneJoint], q: &[Lanes<L>], out: &mut [LaneFrame<L>]) {
     out[0] = LaneFrame::identity();
     for (i, j) in joints.iter().enumerate() {

@@ -3,6 +3,9 @@
 //! the same bit for bit whatever the SIMD width the compiler picks, and the same as a scalar
 //! run. The loops over `0..L` are what the compiler vectorises.
 
+/// Configurations per batch (and links or link pairs per step of a single configuration's check).
+pub const WIDTH: usize = 8;
+
 /// One `f32` per configuration of a batch.
 pub type Lanes<const L: usize> = [f32; L];
 

@@ -7,8 +7,8 @@
 //! ([`scene`]) and the checked self pairs ([`verdict`]), stopping at the first hit. The lanes
 //! are `[f32; L]` loops of plain `a * b + c` (no fused multiply-add, no approximate root):
 //! every lane's bits are the same whatever the SIMD width, so plans stay deterministic. The
-//! crate forbids `unsafe`, so there is no run-time feature dispatch: the loops are
-//! auto-vectorised for the baseline target (SSE2 on x86-64, NEON on aarch64).
+//! loops are auto-vectorised for each instruction set and picked at run time ([`dispatch`]:
+//! AVX2 where the CPU has it, else SSE2 on x86-64; NEON on aarch64).
 //!
 //! **Rounding.** Every input is rounded to `f32` (relative error `ε = 2⁻²⁴`): joint values
 //! (`|q| ≤ 2π`: ≤ 2.4e-7 rad each, moving a ball by at most `Σ_j R_{b,j}` times that, below
@@ -50,6 +50,7 @@
 // the compiler vectorises.
 #![allow(clippy::needless_range_loop)]
 
+pub mod dispatch;
 pub mod edge;
 pub mod fk;
 pub mod lanes;
@@ -65,13 +66,12 @@ use crate::geometry::{Solids, Sphere};
 use crate::math::Real;
 use layout::Layout;
 use scene::LaneScene;
-use single::{OneScratch, check_one};
-use verdict::{LaneVerdict, Scratch, check};
+use single::OneScratch;
+use verdict::{LaneVerdict, Scratch};
 
 pub use verdict::F32_TOLERANCE;
 
-/// Configurations per batch.
-pub const WIDTH: usize = 8;
+pub use lanes::WIDTH;
 
 /// The robot and scene ready for batched checks.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,7 +122,8 @@ impl BatchCore {
             for (l, x) in lanes.iter_mut().zip(q) {
                 l[0] = *x as f32;
             }
-            let v = check_one(&self.layout, &self.scene, &lanes[..self.layout.dof], s);
+            let q = &lanes[..self.layout.dof];
+            let v = dispatch::check_one_widest(&self.layout, &self.scene, q, s);
             if v.hit[0] {
                 Verdict::Hit
             } else if v.near[0] {
@@ -145,7 +146,8 @@ impl BatchCore {
                     }
                 }
             }
-            check(&self.layout, &self.scene, &lanes[..self.layout.dof], None, false, s)
+            let q = &lanes[..self.layout.dof];
+            dispatch::check_widest(&self.layout, &self.scene, q, None, false, s)
         })
     }
 }

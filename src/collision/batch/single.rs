@@ -11,12 +11,11 @@
 // the compiler vectorises.
 #![allow(clippy::needless_range_loop)]
 
-use super::WIDTH;
 use super::fk::{LaneFrame, frames_into};
-use super::lanes::{Lanes, any};
+use super::lanes::{Lanes, WIDTH, any};
 use super::layout::Layout;
 use super::scene::LaneScene;
-use super::verdict::{LaneVerdict, lower, squared_distance, upper};
+use super::verdict::{LaneVerdict, lower, place_group, squared_distance, upper};
 
 /// Reusable buffers of [`check_one`].
 #[derive(Debug, Clone, Default)]
@@ -38,22 +37,9 @@ pub struct OneScratch {
     pair_b: Vec<[Lanes<WIDTH>; 3]>,
 }
 
-/// Places the balls of group `g` once.
-#[inline(always)]
-fn place(layout: &Layout, g: usize, s: &mut OneScratch) {
-    if s.placed[g] {
-        return;
-    }
-    s.placed[g] = true;
-    let group = &layout.groups[g];
-    let frame = &s.frames[group.hold.frame];
-    for b in group.start..group.end {
-        s.centres[b] = frame.place(&layout.balls[b]);
-    }
-}
-
 /// The verdict on the configuration `q` (one value per variable), stopping at the first hit:
 /// the same as [`super::verdict::check`] with one lane and no pads.
+#[inline(always)]
 pub fn check_one(layout: &Layout, scene: &LaneScene, q: &[Lanes<1>], s: &mut OneScratch) -> LaneVerdict<1> {
     let groups = layout.groups.len();
     s.frames.resize(layout.joints.len() + 1, LaneFrame::identity());
@@ -89,7 +75,7 @@ pub fn check_one(layout: &Layout, scene: &LaneScene, q: &[Lanes<1>], s: &mut One
             }
             for k in (0..WIDTH).filter(|&k| near[k] && chunk * WIDTH + k < groups) {
                 let g = chunk * WIDTH + k;
-                place(layout, g, s);
+                place_group(layout, g, &s.frames, &mut s.centres, &mut s.placed);
                 let group = &layout.groups[g];
                 for b in group.start..group.end {
                     let ball = &layout.balls[b];
@@ -133,8 +119,8 @@ pub fn check_one(layout: &Layout, scene: &LaneScene, q: &[Lanes<1>], s: &mut One
         }
         for l in (0..WIDTH).filter(|&l| near[l] && chunk * WIDTH + l < blocks) {
             let block = &layout.blocks[chunk * WIDTH + l];
-            place(layout, block.a, s);
-            place(layout, block.b, s);
+            place_group(layout, block.a, &s.frames, &mut s.centres, &mut s.placed);
+            place_group(layout, block.b, &s.frames, &mut s.centres, &mut s.placed);
             for &(i, j) in &layout.pairs[block.start..block.end] {
                 let (a, b) = (&layout.balls[i], &layout.balls[j]);
                 let d = squared_distance(&s.centres[i], &s.centres[j]);

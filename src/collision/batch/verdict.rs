@@ -61,17 +61,23 @@ pub(super) fn upper(a: f32) -> f32 {
     if t >= 0.0 { t * t } else { -1.0 }
 }
 
-/// Places the balls of group `g` once per check.
+/// Places the balls of group `g` (their centres, from the group's frame) unless already placed.
 #[inline(always)]
-fn place<const L: usize>(layout: &Layout, g: usize, s: &mut Scratch<L>) {
-    if s.placed[g] {
+pub(super) fn place_group<const L: usize>(
+    layout: &Layout,
+    g: usize,
+    frames: &[LaneFrame<L>],
+    centres: &mut [[Lanes<L>; 3]],
+    placed: &mut [bool],
+) {
+    if placed[g] {
         return;
     }
-    s.placed[g] = true;
+    placed[g] = true;
     let group = &layout.groups[g];
-    let frame = &s.frames[group.hold.frame];
+    let frame = &frames[group.hold.frame];
     for b in group.start..group.end {
-        s.centres[b] = frame.place(&layout.balls[b]);
+        centres[b] = frame.place(&layout.balls[b]);
     }
 }
 
@@ -87,6 +93,7 @@ pub(super) fn squared_distance<const L: usize>(a: &[Lanes<L>; 3], b: &[Lanes<L>;
 
 /// The verdict on the configurations `q` (`q[var]`, one lane each): stops at the first hit,
 /// or at the first near value when `stop_at_near`.
+#[inline(always)]
 pub fn check<const L: usize>(
     layout: &Layout,
     scene: &LaneScene,
@@ -116,7 +123,7 @@ pub fn check<const L: usize>(
             if !any_at_most(&v, t) {
                 continue;
             }
-            place(layout, g, s);
+            place_group(layout, g, &s.frames, &mut s.centres, &mut s.placed);
             for b in group.start..group.end {
                 let ball = &layout.balls[b];
                 let v = o.value(&s.centres[b]);
@@ -139,8 +146,8 @@ pub fn check<const L: usize>(
         if !any_at_most(&squared_distance(&s.holds[block.a], &s.holds[block.b]), t) {
             continue;
         }
-        place(layout, block.a, s);
-        place(layout, block.b, s);
+        place_group(layout, block.a, &s.frames, &mut s.centres, &mut s.placed);
+        place_group(layout, block.b, &s.frames, &mut s.centres, &mut s.placed);
         for &(i, j) in &layout.pairs[block.start..block.end] {
             let (a, b) = (&layout.balls[i], &layout.balls[j]);
             let v = squared_distance(&s.centres[i], &s.centres[j]);
