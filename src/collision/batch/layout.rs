@@ -4,6 +4,7 @@
 //! checked self pairs by link pair, as [`RobotBodies`] keeps them (SRDF-disabled pairs and
 //! the planning scene's allowed collisions already left out there).
 
+use super::lanes::{Lanes, WIDTH};
 use crate::collision::bodies::RobotBodies;
 use crate::kinematics::JointMotion;
 use crate::math::{Real, Vec3};
@@ -120,6 +121,11 @@ pub struct Layout {
     pub blocks: Vec<LaneBlock>,
     /// Smallest ball radius (mm).
     pub smallest_radius: Real,
+    /// The groups' holding-ball radii, [`WIDTH`] groups per entry (mm; 0 past the last).
+    pub hold_radii: Vec<Lanes<WIDTH>>,
+    /// The blocks' holding-ball reach `r_a + r_b − inset`, [`WIDTH`] blocks per entry (mm; 0
+    /// past the last).
+    pub block_reach: Vec<Lanes<WIDTH>>,
 }
 
 fn f32s(v: &Vec3) -> [f32; 3] {
@@ -160,7 +166,7 @@ impl Layout {
             radius: b.radius as f32,
             exact: b.exact,
         };
-        let groups = bodies
+        let groups: Vec<LaneGroup> = bodies
             .groups
             .iter()
             .zip(&bodies.group_balls)
@@ -170,12 +176,20 @@ impl Layout {
                 hold: lane(&CoreBall { frame: g.frame, center: g.center, radius: g.radius, exact: false }),
             })
             .collect();
-        let blocks = bodies
+        let blocks: Vec<LaneBlock> = bodies
             .pair_blocks
             .iter()
             .map(|b| LaneBlock { a: b.a, b: b.b, start: b.start, end: b.end, inset: b.inset as f32 })
             .collect();
         let smallest_radius = balls.iter().map(|b| b.radius).fold(Real::INFINITY, Real::min);
+        let mut hold_radii = vec![[0.0; WIDTH]; groups.len().div_ceil(WIDTH)];
+        for (g, group) in groups.iter().enumerate() {
+            hold_radii[g / WIDTH][g % WIDTH] = group.hold.radius;
+        }
+        let mut block_reach = vec![[0.0; WIDTH]; blocks.len().div_ceil(WIDTH)];
+        for (k, b) in blocks.iter().enumerate() {
+            block_reach[k / WIDTH][k % WIDTH] = groups[b.a].hold.radius + groups[b.b].hold.radius - b.inset;
+        }
         Some(Self {
             joints,
             dof: bodies.dof(),
@@ -184,6 +198,8 @@ impl Layout {
             pairs: bodies.pairs.clone(),
             blocks,
             smallest_radius,
+            hold_radii,
+            block_reach,
         })
     }
 }

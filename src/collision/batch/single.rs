@@ -23,12 +23,6 @@ pub struct OneScratch {
     frames: Vec<LaneFrame<1>>,
     /// Holding-ball centres, [`WIDTH`] links per entry (mm).
     holds: Vec<[Lanes<WIDTH>; 3]>,
-    /// Holding-ball radii, [`WIDTH`] links per entry (mm).
-    hold_radii: Vec<Lanes<WIDTH>>,
-    /// The same per link (mm).
-    hold_at: Vec<[Lanes<1>; 3]>,
-    /// Per block of [`WIDTH`] link pairs: the holding balls' reach (mm).
-    pair_reach: Vec<Lanes<WIDTH>>,
     /// Ball centres (mm), placed per link on demand.
     centres: Vec<[Lanes<1>; 3]>,
     placed: Vec<bool>,
@@ -50,22 +44,17 @@ pub fn check_one(layout: &Layout, scene: &LaneScene, q: &[Lanes<1>], s: &mut One
     // Far lanes past the last link: a huge centre is never near anything.
     s.holds.clear();
     s.holds.resize(groups.div_ceil(WIDTH), [[f32::MAX; WIDTH]; 3]);
-    s.hold_radii.clear();
-    s.hold_radii.resize(groups.div_ceil(WIDTH), [0.0; WIDTH]);
-    s.hold_at.clear();
     for (g, group) in layout.groups.iter().enumerate() {
         let c = s.frames[group.hold.frame].place(&group.hold);
         for i in 0..3 {
             s.holds[g / WIDTH][i][g % WIDTH] = c[i][0];
         }
-        s.hold_radii[g / WIDTH][g % WIDTH] = group.hold.radius;
-        s.hold_at.push(c);
     }
     let mut out = LaneVerdict { hit: [false], near: [false] };
     for o in &scene.obstacles {
         for chunk in 0..s.holds.len() {
             let v = o.value(&s.holds[chunk]);
-            let radii = &s.hold_radii[chunk];
+            let radii = &layout.hold_radii[chunk];
             let mut near = [false; WIDTH];
             for k in 0..WIDTH {
                 near[k] = v[k] <= upper(o.grow + radii[k]);
@@ -94,22 +83,19 @@ pub fn check_one(layout: &Layout, scene: &LaneScene, q: &[Lanes<1>], s: &mut One
     let blocks = layout.blocks.len();
     s.pair_a.clear();
     s.pair_b.clear();
-    s.pair_reach.clear();
     s.pair_a.resize(blocks.div_ceil(WIDTH), [[0.0; WIDTH]; 3]);
     s.pair_b.resize(blocks.div_ceil(WIDTH), [[f32::MAX; WIDTH]; 3]);
-    s.pair_reach.resize(blocks.div_ceil(WIDTH), [0.0; WIDTH]);
     for (k, block) in layout.blocks.iter().enumerate() {
-        let (a, b) = (&s.hold_at[block.a], &s.hold_at[block.b]);
         let (chunk, l) = (k / WIDTH, k % WIDTH);
+        let (a, b) = ((block.a / WIDTH, block.a % WIDTH), (block.b / WIDTH, block.b % WIDTH));
         for i in 0..3 {
-            s.pair_a[chunk][i][l] = a[i][0];
-            s.pair_b[chunk][i][l] = b[i][0];
+            s.pair_a[chunk][i][l] = s.holds[a.0][i][a.1];
+            s.pair_b[chunk][i][l] = s.holds[b.0][i][b.1];
         }
-        s.pair_reach[chunk][l] = layout.groups[block.a].hold.radius + layout.groups[block.b].hold.radius - block.inset;
     }
     for chunk in 0..s.pair_a.len() {
         let v = squared_distance(&s.pair_a[chunk], &s.pair_b[chunk]);
-        let reach = &s.pair_reach[chunk];
+        let reach = &layout.block_reach[chunk];
         let mut near = [false; WIDTH];
         for l in 0..WIDTH {
             near[l] = v[l] <= upper(reach[l]);
